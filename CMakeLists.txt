@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.20)
+project(kinema VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Rotations, rigid transformations and their Lie groups")
+
+option(KINEMA_BUILD_TESTS "Build the C++ tests" ${PROJECT_IS_TOP_LEVEL})
+option(KINEMA_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(KINEMA_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(GNUInstallDirs)
+
+# The header-only core.
+add_library(kinema INTERFACE)
+add_library(kinema::kinema ALIAS kinema)
+target_include_directories(kinema INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(kinema INTERFACE cxx_std_17)
+target_link_libraries(kinema INTERFACE Eigen3::Eigen)
+
+# Warnings for the project's own targets (not imposed on consumers).
+add_library(kinema_warnings INTERFACE)
+target_compile_options(kinema_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/kinema DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS kinema EXPORT kinemaTargets)
+install(EXPORT kinemaTargets NAMESPACE kinema:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kinema)
+configure_package_config_file(cmake/kinemaConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/kinemaConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kinema)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/kinemaConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/kinemaConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/kinemaConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kinema)
+
+if(KINEMA_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(KINEMA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+if(KINEMA_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,2 @@
+add_executable(kinema_demo_rotations rotations_demo.cpp)
+target_link_libraries(kinema_demo_rotations PRIVATE kinema::kinema kinema_warnings)

@@ -1,0 +1,10 @@
+// kinema: rotations, rigid transformations and their Lie groups. The umbrella header.
+#pragma once
+
+#include "kinema/core/lie_group_base.hpp"
+#include "kinema/core/scalar.hpp"
+#include "kinema/rotation/euler.hpp"
+#include "kinema/rotation/matrix.hpp"
+#include "kinema/rotation/quaternion.hpp"
+#include "kinema/rotation/skew.hpp"
+#include "kinema/so3.hpp"

@@ -1,0 +1,138 @@
+// Hamilton quaternion algebra (i² = j² = k² = ijk = −1, ij = k), written out as in the lecture
+// notes (Das & Waslander 2017, "Rotations and Transformations", quaternion section).
+//
+// Quaternions are Eigen::Quaternion<Scalar> (memory order x, y, z, w). The 4×4 matrix forms act
+// on coefficient vectors in scalar-first order (w, x, y, z), the order in which the lecture
+// prints them; the names say so.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace kinema {
+
+template <class S>
+using Quaternion = Eigen::Quaternion<S>;
+
+// Scalar-first coefficient vector (w, x, y, z) and back.
+template <class S>
+Eigen::Matrix<S, 4, 1> to_wxyz(const Eigen::Quaternion<S>& q) {
+  return Eigen::Matrix<S, 4, 1>(q.w(), q.x(), q.y(), q.z());
+}
+template <class S>
+Eigen::Quaternion<S> from_wxyz(const Eigen::Matrix<S, 4, 1>& v) {
+  return Eigen::Quaternion<S>(v(0), v(1), v(2), v(3));
+}
+
+// r = p q: r0 = p0 q0 − p·q, r = p0 q + q0 p + p × q   (lecture, "the product of two quaternions").
+template <class S>
+Eigen::Quaternion<S> hamilton_product(const Eigen::Quaternion<S>& p, const Eigen::Quaternion<S>& q) {
+  const Eigen::Matrix<S, 3, 1> pv = p.vec(), qv = q.vec();
+  const Eigen::Matrix<S, 3, 1> rv = p.w() * qv + q.w() * pv + pv.cross(qv);
+  return Eigen::Quaternion<S>(p.w() * q.w() - pv.dot(qv), rv.x(), rv.y(), rv.z());
+}
+
+// q* = q0 − q.
+template <class S>
+Eigen::Quaternion<S> quaternion_conjugate(const Eigen::Quaternion<S>& q) {
+  return Eigen::Quaternion<S>(q.w(), -q.x(), -q.y(), -q.z());
+}
+
+// ‖q‖ = sqrt(q q*).
+template <class S>
+S quaternion_norm(const Eigen::Quaternion<S>& q) {
+  return q.coeffs().norm();
+}
+
+// q⁻¹ = q* / ‖q‖².
+template <class S>
+Eigen::Quaternion<S> quaternion_inverse(const Eigen::Quaternion<S>& q) {
+  const S n2 = q.coeffs().squaredNorm();
+  return Eigen::Quaternion<S>(q.w() / n2, -q.x() / n2, -q.y() / n2, -q.z() / n2);
+}
+
+// L(p) with wxyz(p q) = L(p) · wxyz(q): the lecture's matrix form of the product.
+template <class S>
+Eigen::Matrix<S, 4, 4> left_product_matrix_wxyz(const Eigen::Quaternion<S>& p) {
+  Eigen::Matrix<S, 4, 4> L;
+  L << p.w(), -p.x(), -p.y(), -p.z(),  //
+      p.x(), p.w(), -p.z(), p.y(),     //
+      p.y(), p.z(), p.w(), -p.x(),     //
+      p.z(), -p.y(), p.x(), p.w();
+  return L;
+}
+
+// R(q) with wxyz(p q) = R(q) · wxyz(p).
+template <class S>
+Eigen::Matrix<S, 4, 4> right_product_matrix_wxyz(const Eigen::Quaternion<S>& q) {
+  Eigen::Matrix<S, 4, 4> R;
+  R << q.w(), -q.x(), -q.y(), -q.z(),  //
+      q.x(), q.w(), q.z(), -q.y(),     //
+      q.y(), -q.z(), q.w(), q.x(),     //
+      q.z(), q.y(), -q.x(), q.w();
+  return R;
+}
+
+// The rotation operator R_q(v) = q v q* on the pure quaternion v = (0, v), evaluated as two
+// Hamilton products (the definition, not a shortcut).
+template <class S>
+Eigen::Matrix<S, 3, 1> rotate_by_quaternion_operator(const Eigen::Quaternion<S>& q,
+                                                     const Eigen::Matrix<S, 3, 1>& v) {
+  const Eigen::Quaternion<S> pure(S(0), v.x(), v.y(), v.z());
+  return hamilton_product(hamilton_product(q, pure), quaternion_conjugate(q)).vec();
+}
+
+// The lecture's quaternion-to-matrix formula for a unit quaternion:
+//   [2(q0²+q1²)−1  2q1q2−2q0q3  2q1q3+2q0q2; 2q1q2+2q0q3  2(q0²+q2²)−1  2q2q3−2q0q1; ...]
+template <class S>
+Eigen::Matrix<S, 3, 3> quaternion_to_matrix(const Eigen::Quaternion<S>& q) {
+  const S w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  const S one(1), two(2);
+  Eigen::Matrix<S, 3, 3> R;
+  R << two * (w * w + x * x) - one, two * (x * y - w * z), two * (x * z + w * y),  //
+      two * (x * y + w * z), two * (w * w + y * y) - one, two * (y * z - w * x),   //
+      two * (x * z - w * y), two * (y * z + w * x), two * (w * w + z * z) - one;
+  return R;
+}
+
+// Matrix → unit quaternion by the largest-of-four branch (Shepperd 1978, "Quaternion from
+// rotation matrix", J. Guidance Control 1(3)): the divisor is always ≥ 1/2, so no branch
+// divides by a small number. The result is normalised, which also absorbs mild non-orthogonality.
+template <class Derived>
+Eigen::Quaternion<typename Derived::Scalar> matrix_to_quaternion(const Eigen::MatrixBase<Derived>& R) {
+  using S = typename Derived::Scalar;
+  using std::sqrt;
+  const S one(1), quarter(0.25);
+  const S trace = R(0, 0) + R(1, 1) + R(2, 2);
+  S w, x, y, z;
+  if (trace >= R(0, 0) && trace >= R(1, 1) && trace >= R(2, 2)) {
+    const S s = sqrt(one + trace) * S(2);  // s = 4w
+    w = quarter * s;
+    x = (R(2, 1) - R(1, 2)) / s;
+    y = (R(0, 2) - R(2, 0)) / s;
+    z = (R(1, 0) - R(0, 1)) / s;
+  } else if (R(0, 0) >= R(1, 1) && R(0, 0) >= R(2, 2)) {
+    const S s = sqrt(one + R(0, 0) - R(1, 1) - R(2, 2)) * S(2);  // s = 4x
+    w = (R(2, 1) - R(1, 2)) / s;
+    x = quarter * s;
+    y = (R(0, 1) + R(1, 0)) / s;
+    z = (R(0, 2) + R(2, 0)) / s;
+  } else if (R(1, 1) >= R(2, 2)) {
+    const S s = sqrt(one + R(1, 1) - R(0, 0) - R(2, 2)) * S(2);  // s = 4y
+    w = (R(0, 2) - R(2, 0)) / s;
+    x = (R(0, 1) + R(1, 0)) / s;
+    y = quarter * s;
+    z = (R(1, 2) + R(2, 1)) / s;
+  } else {
+    const S s = sqrt(one + R(2, 2) - R(0, 0) - R(1, 1)) * S(2);  // s = 4z
+    w = (R(1, 0) - R(0, 1)) / s;
+    x = (R(0, 2) + R(2, 0)) / s;
+    y = (R(1, 2) + R(2, 1)) / s;
+    z = quarter * s;
+  }
+  Eigen::Quaternion<S> q(w, x, y, z);
+  q.normalize();
+  return q;
+}
+
+}  // namespace kinema

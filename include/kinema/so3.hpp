@@ -1,0 +1,280 @@
+// SO(3): rotations of 3-space, stored as a unit Hamilton quaternion (Eigen memory order x,y,z,w).
+//
+// Conventions (docs/conventions.md): active rotations, p_A = R_AB * p_B, right perturbation
+// R ⊕ θ = R·Exp(θ), tangent θ = angle · unit axis with angle in [0, π] from log.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <random>
+
+#include "kinema/core/errors.hpp"
+#include "kinema/core/lie_group_base.hpp"
+#include "kinema/core/scalar.hpp"
+#include "kinema/rotation/euler.hpp"
+#include "kinema/rotation/matrix.hpp"
+#include "kinema/rotation/quaternion.hpp"
+#include "kinema/rotation/skew.hpp"
+
+namespace kinema {
+
+template <class Scalar>
+class SO3;
+
+template <class Scalar_>
+struct LieGroupTraits<SO3<Scalar_>> {
+  using Scalar = Scalar_;
+  static constexpr int DoF = 3;
+  static constexpr int Dim = 3;
+  static constexpr int MatrixDim = 3;
+  static constexpr bool has_translation = false;
+  using Storage = Eigen::Matrix<Scalar, 4, 1>;  // quaternion coefficients x, y, z, w
+  template <class NewScalar>
+  using Rebind = SO3<NewScalar>;
+};
+
+// Axis and angle of a rotation; angle in [0, π], axis a unit vector (x-axis for the identity).
+template <class Scalar>
+struct AxisAngle {
+  Eigen::Matrix<Scalar, 3, 1> axis;
+  Scalar angle;
+};
+
+template <class Scalar_>
+class SO3 : public LieGroupBase<SO3<Scalar_>> {
+  using Base = LieGroupBase<SO3<Scalar_>>;
+
+ public:
+  using Scalar = Scalar_;
+  using Real = real_t<Scalar>;
+  using Base::act;
+  using Tangent = typename Base::Tangent;
+  using Point = typename Base::Point;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Vector4 = Eigen::Matrix<Scalar, 4, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using QuaternionType = Eigen::Quaternion<Scalar>;
+  using Storage = typename LieGroupTraits<SO3>::Storage;
+
+  // The identity.
+  SO3() : q_(Scalar(1), Scalar(0), Scalar(0), Scalar(0)) {}
+  static SO3 identity() { return SO3(); }
+
+  // ---- construction from every representation ---------------------------------------------
+  // Checked: throws std::invalid_argument for a non-finite entry or |‖q‖ − 1| > tol.
+  static SO3 from_quaternion(const QuaternionType& q,
+                             const Real& tol = constants<Scalar>::quaternion_norm_tolerance) {
+    if (!all_finite(q.coeffs()))
+      detail::fail("from_quaternion: quaternion has a non-finite entry: ", q.coeffs().transpose(),
+                   " (x y z w)");
+    const Real n = value_of(q.coeffs().norm());
+    using std::abs;
+    if (abs(n - Real(1)) > tol)
+      detail::fail("from_quaternion: quaternion norm is ", n, ", off from 1 by ", abs(n - Real(1)),
+                   " (tolerance ", tol, "); use from_quaternion_normalized to normalise");
+    return SO3(q);
+  }
+  // Normalises; throws for a non-finite or (near-)zero quaternion.
+  static SO3 from_quaternion_normalized(const QuaternionType& q) {
+    if (!all_finite(q.coeffs()))
+      detail::fail("from_quaternion_normalized: quaternion has a non-finite entry: ",
+                   q.coeffs().transpose(), " (x y z w)");
+    const Scalar n = q.coeffs().norm();
+    if (!(value_of(n) > std::numeric_limits<Real>::min() * Real(1e6)))
+      detail::fail("from_quaternion_normalized: quaternion has zero norm, it is not a rotation");
+    return SO3(QuaternionType(q.coeffs() / n));
+  }
+  // No check: q must be a unit quaternion.
+  static SO3 from_quaternion_unchecked(const QuaternionType& q) { return SO3(q); }
+
+  // Quaternion coefficient vectors in an explicit order (checked like from_quaternion).
+  static SO3 from_wxyz(const Vector4& v, const Real& tol = constants<Scalar>::quaternion_norm_tolerance) {
+    return from_quaternion(QuaternionType(v(0), v(1), v(2), v(3)), tol);
+  }
+  static SO3 from_xyzw(const Vector4& v, const Real& tol = constants<Scalar>::quaternion_norm_tolerance) {
+    return from_quaternion(QuaternionType(v(3), v(0), v(1), v(2)), tol);
+  }
+
+  // Checked: throws std::invalid_argument saying whether orthonormality or det = +1 failed,
+  // and by how much.
+  static SO3 from_matrix(const Matrix3& R, const Real& tol = constants<Scalar>::orthonormality_tolerance) {
+    const std::string err = rotation_matrix_error(R, tol);
+    if (!err.empty()) detail::fail("from_matrix: ", err, "; use project() to repair");
+    return SO3(matrix_to_quaternion(R));
+  }
+  // No check: R must be a rotation matrix (a nearly orthonormal one is absorbed by the
+  // normalisation of the quaternion).
+  static SO3 from_matrix_unchecked(const Matrix3& R) { return SO3(matrix_to_quaternion(R)); }
+  // The rotation nearest to M in the Frobenius norm (SVD, det fixed to +1).
+  static SO3 project(const Matrix3& M) { return SO3(matrix_to_quaternion(project_to_rotation(M))); }
+
+  // Rotation by `angle` (radians) about the unit vector `axis`; the axis is checked.
+  static SO3 from_axis_angle(const Vector3& axis, const Scalar& angle,
+                             const Real& tol = constants<Scalar>::quaternion_norm_tolerance) {
+    using std::abs;
+    if (!all_finite(axis) || !std::isfinite(value_of(angle)))
+      detail::fail("from_axis_angle: non-finite axis ", axis.transpose(), " or angle ", value_of(angle));
+    const Real n = value_of(axis.norm());
+    if (abs(n - Real(1)) > tol)
+      detail::fail("from_axis_angle: axis must be a unit vector, its norm is ", n,
+                   (n == Real(0) ? " (a zero axis has no direction)" : ""));
+    return from_axis_angle_unchecked(axis, angle);
+  }
+  static SO3 from_axis_angle_unchecked(const Vector3& axis, const Scalar& angle) {
+    using std::cos;
+    using std::sin;
+    const Scalar h = angle / Scalar(2);
+    const Vector3 v = sin(h) * axis;
+    return SO3(QuaternionType(cos(h), v.x(), v.y(), v.z()));
+  }
+  // Rotation vector θ = angle · axis (any norm; 2π-periodic). Checked for finiteness.
+  static SO3 from_rotation_vector(const Vector3& theta) {
+    if (!all_finite(theta))
+      detail::fail("from_rotation_vector: non-finite rotation vector ", theta.transpose());
+    return exp(theta);
+  }
+
+  // Euler angles, SciPy notation (rotation/euler.hpp): "ZYX" intrinsic, "zyx" extrinsic.
+  static SO3 from_euler(const EulerSequence& seq, const Vector3& angles) {
+    if (!all_finite(angles)) detail::fail("from_euler: non-finite angles ", angles.transpose());
+    return SO3(euler_to_quaternion(seq, angles));
+  }
+  // Aerospace 3-2-1: R_WB = Rz(yaw) · Ry(pitch) · Rx(roll) = intrinsic "ZYX" (yaw, pitch, roll).
+  static SO3 from_rpy(const Scalar& roll, const Scalar& pitch, const Scalar& yaw) {
+    return from_euler(EulerSequence("ZYX"), Vector3(yaw, pitch, roll));
+  }
+
+  // Uniform on SO(3): a normalised 4-D standard normal is uniform on S³ (Muller 1959), and S³
+  // covers SO(3) twice with equal measure.
+  template <class Generator>
+  static SO3 random(Generator& gen) {
+    std::normal_distribution<Real> normal(Real(0), Real(1));
+    Eigen::Matrix<Real, 4, 1> v;
+    do {
+      for (int i = 0; i < 4; ++i) v(i) = normal(gen);
+    } while (v.norm() < Real(1e-6));
+    v.normalize();
+    return SO3(QuaternionType(Scalar(v(3)), Scalar(v(0)), Scalar(v(1)), Scalar(v(2))));
+  }
+
+  // ---- conversions -------------------------------------------------------------------------
+  const QuaternionType& quaternion() const { return q_; }
+  Vector4 wxyz() const { return Vector4(q_.w(), q_.x(), q_.y(), q_.z()); }
+  Vector4 xyzw() const { return q_.coeffs(); }
+  Matrix3 matrix() const { return q_.toRotationMatrix(); }
+  Matrix3 rotation_matrix() const { return matrix(); }
+  Vector3 to_rotation_vector() const { return log(); }
+  AxisAngle<Scalar> to_axis_angle() const {
+    const Vector3 v = log();
+    const Scalar a = v.norm();
+    if (value_of(a) == Real(0)) return {Vector3::UnitX(), a};
+    return {v / a, a};
+  }
+  // Euler angles in SciPy's canonical ranges; *gimbal_lock (optional) reports the degeneracy,
+  // in which case the third angle is 0.
+  Vector3 to_euler(const EulerSequence& seq, bool* gimbal_lock = nullptr) const {
+    return quaternion_to_euler(seq, q_, gimbal_lock);
+  }
+  // (roll, pitch, yaw) of the aerospace 3-2-1 sequence; inverse of from_rpy.
+  Vector3 to_rpy(bool* gimbal_lock = nullptr) const {
+    const Vector3 ypr = to_euler(EulerSequence("ZYX"), gimbal_lock);
+    return Vector3(ypr(2), ypr(1), ypr(0));
+  }
+
+  // Rotation angle in [0, π].
+  Scalar angle() const {
+    using std::abs;
+    using std::atan2;
+    return Scalar(2) * atan2(q_.vec().norm(), abs(q_.w()));
+  }
+
+  // ---- group -------------------------------------------------------------------------------
+  SO3 inverse() const { return SO3(q_.conjugate()); }
+  SO3 compose(const SO3& other) const { return SO3(q_ * other.q_); }
+  Point act(const Point& p) const { return q_ * p; }
+
+  // ---- Lie algebra -------------------------------------------------------------------------
+  // Exp(θ) = (cos(θ/2), sin(θ/2) θ/‖θ‖): Solà et al. 2018, eq. 101 (quaternion form of
+  // Rodrigues' formula). Series below small_angle in θ² (no square root, so Jets stay exact at 0):
+  //   cos(θ/2) = 1 − θ²/8 + θ⁴/384,  sin(θ/2)/θ = 1/2 − θ²/48 + θ⁴/3840.
+  static SO3 exp(const Tangent& theta) {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const Scalar t2 = theta.squaredNorm();
+    const Real small = constants<Scalar>::small_angle;
+    Scalar real, k;
+    if (value_of(t2) < small * small) {
+      real = Scalar(1) - t2 / Scalar(8) + t2 * t2 / Scalar(384);
+      k = Scalar(0.5) - t2 / Scalar(48) + t2 * t2 / Scalar(3840);
+    } else {
+      const Scalar t = sqrt(t2);
+      real = cos(t / Scalar(2));
+      k = sin(t / Scalar(2)) / t;
+    }
+    return SO3(QuaternionType(real, k * theta.x(), k * theta.y(), k * theta.z()));
+  }
+
+  // Log(q) = 2 atan2(‖v‖, w) v/‖v‖ with the sign of q chosen so that w ≥ 0 (angle in [0, π]):
+  // Solà et al. 2018, eq. 105. The atan2 form keeps full precision near π, where the matrix
+  // formula θ/(2 sin θ)(R − Rᵀ) divides 0 by 0. Series below small_angle:
+  //   2 atan(n/w)/n = (2/w)(1 − x/3 + x²/5),  x = n²/w².
+  Tangent log() const {
+    using std::atan2;
+    using std::sqrt;
+    Scalar w = q_.w();
+    Vector3 v = q_.vec();
+    if (value_of(w) < Real(0)) {
+      w = -w;
+      v = -v;
+    }
+    const Scalar n2 = v.squaredNorm();
+    const Real small = constants<Scalar>::small_angle;
+    Scalar factor;
+    if (value_of(n2) < Real(0.25) * small * small) {
+      const Scalar x = n2 / (w * w);
+      factor = Scalar(2) / w * (Scalar(1) - x / Scalar(3) + x * x / Scalar(5));
+    } else {
+      const Scalar n = sqrt(n2);
+      factor = Scalar(2) * atan2(n, w) / n;
+    }
+    return factor * v;
+  }
+
+  static Matrix3 hat(const Tangent& v) { return kinema::hat(v); }
+  static Tangent vee(const Matrix3& M) { return kinema::vee(M); }
+  // Ad_R = R (Solà et al. 2018, eq. 141); ad_θ = hat(θ).
+  Matrix3 Adjoint() const { return matrix(); }
+  static Matrix3 adjoint(const Tangent& theta) { return hat(theta); }
+
+  // Storage (x, y, z, w), the layout Ceres parameter blocks use.
+  const Storage& storage() const { return q_.coeffs(); }
+  static SO3 from_storage_unchecked(const Storage& s) { return SO3(QuaternionType(s(3), s(0), s(1), s(2))); }
+  const Scalar* data() const { return q_.coeffs().data(); }
+  Scalar* data() { return q_.coeffs().data(); }
+
+ private:
+  explicit SO3(const QuaternionType& q) : q_(q) {}
+  QuaternionType q_;
+};
+
+using SO3d = SO3<double>;
+using SO3f = SO3<float>;
+
+// The aerospace 3-2-1 direction-cosine matrix from inertial to body, C_BI = R_I^B =
+// R1(φ) R2(θ) R3(ψ) with the lecture's elementary (passive) matrices, e.g.
+//   R3(ψ) = [cos ψ  sin ψ  0; −sin ψ  cos ψ  0; 0 0 1].
+// It is the transpose of SO3::from_rpy(φ, θ, ψ).matrix() (= R_IB).
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 3> dcm_321(const Scalar& roll, const Scalar& pitch, const Scalar& yaw) {
+  using std::cos;
+  using std::sin;
+  const Scalar one(1), zero(0);
+  Eigen::Matrix<Scalar, 3, 3> R1, R2, R3;
+  R1 << one, zero, zero, zero, cos(roll), sin(roll), zero, -sin(roll), cos(roll);
+  R2 << cos(pitch), zero, -sin(pitch), zero, one, zero, sin(pitch), zero, cos(pitch);
+  R3 << cos(yaw), sin(yaw), zero, -sin(yaw), cos(yaw), zero, zero, zero, one;
+  return R1 * R2 * R3;
+}
+
+}  // namespace kinema

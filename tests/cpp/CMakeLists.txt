@@ -1,0 +1,40 @@
+find_package(GTest REQUIRED)
+find_package(Boost 1.71 QUIET)          # header-only Boost.Multiprecision: the 50-digit oracle
+find_package(Ceres 2.1 QUIET)           # ceres::Jet automatic differentiation
+
+# kinema_add_test(name sources...): one GoogleTest executable, its tests registered with CTest.
+# kinema_skip_test(name reason): a CTest entry that reports "skipped" with the reason.
+function(kinema_skip_test name reason)
+  message(WARNING "${name} skipped: ${reason}")
+  add_test(NAME ${name} COMMAND sh -c "echo 'SKIPPED: ${reason}'; exit 77")
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+endfunction()
+
+function(kinema_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE kinema::kinema kinema_warnings GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+include(GoogleTest)
+
+kinema_add_test(test_so3 test_so3.cpp)
+kinema_add_test(test_euler test_euler.cpp)
+kinema_add_test(test_quaternion test_quaternion.cpp)
+
+if(Boost_FOUND)
+  kinema_add_test(test_accuracy test_accuracy.cpp)
+  target_link_libraries(test_accuracy PRIVATE Boost::headers)
+else()
+  kinema_skip_test(test_accuracy "Boost.Multiprecision not found (install libboost-dev)")
+endif()
+
+if(Ceres_FOUND)
+  kinema_add_test(test_jet test_jet.cpp)
+  target_link_libraries(test_jet PRIVATE Ceres::ceres)
+else()
+  kinema_skip_test(test_jet "Ceres >= 2.1 not found (install libceres-dev)")
+endif()
+
+add_test(NAME install_and_consume
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/install/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

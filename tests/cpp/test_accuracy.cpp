@@ -1,0 +1,144 @@
+// Accuracy of SO(3) exp/log against the same closed forms in 50-digit arithmetic
+// (boost::multiprecision::cpp_bin_float_50). The oracle needs no series branch: at 50 digits
+// sin(θ/2)/θ and atan2(n, w)/n are exact enough at every θ > 0 we test, so it is independent of
+// the double implementation's branches.
+#include <kinema/so3.hpp>
+
+#include <boost/multiprecision/cpp_bin_float.hpp>
+#include <cstdio>
+
+#include "test_support.hpp"
+
+using namespace kinema;
+using kinema::test::kPi;
+using Big = boost::multiprecision::cpp_bin_float_50;
+using V3B = Eigen::Matrix<Big, 3, 1>;
+
+namespace {
+
+// Exp(θ) as (w, x, y, z) in 50 digits.
+Eigen::Matrix<Big, 4, 1> oracle_exp(const Eigen::Vector3d& v) {
+  const V3B w = v.cast<Big>();
+  const Big t = sqrt(w.squaredNorm());
+  Eigen::Matrix<Big, 4, 1> q;
+  if (t == 0) {
+    q << Big(1), Big(0), Big(0), Big(0);
+    return q;
+  }
+  const Big k = sin(t / 2) / t;
+  q << cos(t / 2), k * w(0), k * w(1), k * w(2);
+  return q;
+}
+
+// Log of a (double) quaternion in 50 digits, angle in [0, π].
+V3B oracle_log(const Eigen::Quaterniond& qd) {
+  Big w = qd.w();
+  V3B v(Big(qd.x()), Big(qd.y()), Big(qd.z()));
+  if (w < 0) {
+    w = -w;
+    v = -v;
+  }
+  const Big n = sqrt(v.squaredNorm());
+  if (n == 0) return V3B::Zero();
+  return (2 * atan2(n, w) / n) * v;
+}
+
+double max_abs(const V3B& d) {
+  double m = 0;
+  for (int i = 0; i < 3; ++i) m = std::max(m, std::abs(static_cast<double>(d(i))));
+  return m;
+}
+
+struct Worst {
+  double exp_err = 0, log_err = 0, log_exp = 0, exp_log = 0;
+  void print(const char* what) const {
+    std::printf("[accuracy] %-28s exp %.3g  log %.3g  log(exp(v))-v %.3g  exp(log(R))-R %.3g\n", what,
+                exp_err, log_err, log_exp, exp_log);
+  }
+};
+
+void measure(const Eigen::Vector3d& v, Worst& w) {
+  const SO3d R = SO3d::exp(v);
+  // exp against the oracle, up to the sign of the quaternion
+  const Eigen::Matrix<Big, 4, 1> qo = oracle_exp(v);
+  const Eigen::Vector4d qd = R.wxyz();
+  double e = 0;
+  for (int i = 0; i < 4; ++i) e = std::max(e, std::abs(static_cast<double>(Big(qd(i)) - qo(i))));
+  w.exp_err = std::max(w.exp_err, e);
+  // log of the double quaternion against the oracle log of the same quaternion
+  w.log_err = std::max(w.log_err, max_abs(R.log().cast<Big>() - oracle_log(R.quaternion())));
+  // round trips (for ‖v‖ ≤ π the exact answer is v; at π either sign)
+  const Eigen::Vector3d back = R.log();
+  if (v.norm() <= kPi) {
+    double d = (back - v).cwiseAbs().maxCoeff();
+    if (v.norm() > kPi - 1e-6) d = std::min(d, (back + v).cwiseAbs().maxCoeff());
+    w.log_exp = std::max(w.log_exp, d);
+  }
+  const Eigen::Quaterniond q2 = SO3d::exp(back).quaternion();
+  const double dq = std::min((q2.coeffs() - R.quaternion().coeffs()).cwiseAbs().maxCoeff(),
+                             (q2.coeffs() + R.quaternion().coeffs()).cwiseAbs().maxCoeff());
+  w.exp_log = std::max(w.exp_log, dq);
+}
+
+}  // namespace
+
+TEST(Accuracy, SO3SweepOfSpecialAngles) {
+  auto rng = test::make_rng(40);
+  Worst worst;
+  for (double a : test::special_angles()) {
+    Worst here;
+    for (int k = 0; k < 2000; ++k) measure(test::random_unit_vector<double>(rng) * a, here);
+    for (int axis = 0; axis < 3; ++axis) measure(Eigen::Vector3d::Unit(axis) * a, here);
+    char label[64];
+    std::snprintf(label, sizeof label, "theta = %.17g", a);
+    here.print(label);
+    worst.exp_err = std::max(worst.exp_err, here.exp_err);
+    worst.log_err = std::max(worst.log_err, here.log_err);
+    worst.log_exp = std::max(worst.log_exp, here.log_exp);
+    worst.exp_log = std::max(worst.exp_log, here.exp_log);
+  }
+  worst.print("sweep, worst");
+  EXPECT_LT(worst.exp_err, 1e-15);
+  EXPECT_LT(worst.log_err, 1e-15);
+  EXPECT_LT(worst.log_exp, 1e-15);
+  EXPECT_LT(worst.exp_log, 1e-15);
+}
+
+TEST(Accuracy, SO3ThresholdSweep) {
+  // θ across the series threshold of exp and log, on a fine geometric grid.
+  auto rng = test::make_rng(41);
+  const double thr = Constants<double>::small_angle;
+  Worst worst;
+  for (double a = thr / 16; a < thr * 16; a *= 1.01) measure(test::random_unit_vector<double>(rng) * a, worst);
+  worst.print("around small_angle");
+  EXPECT_LT(worst.exp_err, 1e-16 * 4);
+  EXPECT_LT(worst.log_err, 2e-18);  // θ ≤ 1.6e-3: a few ulps
+  EXPECT_LT(worst.log_exp, 2e-18);
+}
+
+TEST(Accuracy, SO3MillionRandomRotations) {
+  auto rng = test::make_rng(42);
+  Worst worst;
+  // Round trips on 10⁶ uniform rotations; the 50-digit oracle on every 10th of them.
+  for (int i = 0; i < 1000000; ++i) {
+    const SO3d R = SO3d::random(rng);
+    const Eigen::Vector3d v = R.log();
+    if (i % 10 == 0) {
+      measure(v, worst);
+      continue;
+    }
+    const SO3d R2 = SO3d::exp(v);
+    const double dq = std::min((R2.quaternion().coeffs() - R.quaternion().coeffs()).cwiseAbs().maxCoeff(),
+                               (R2.quaternion().coeffs() + R.quaternion().coeffs()).cwiseAbs().maxCoeff());
+    worst.exp_log = std::max(worst.exp_log, dq);
+    const Eigen::Vector3d v2 = R2.log();
+    double d = (v2 - v).cwiseAbs().maxCoeff();
+    if (v.norm() > kPi - 1e-6) d = std::min(d, (v2 + v).cwiseAbs().maxCoeff());
+    worst.log_exp = std::max(worst.log_exp, d);
+  }
+  worst.print("1e6 random rotations");
+  EXPECT_LT(worst.exp_err, 1e-15);
+  EXPECT_LT(worst.log_err, 1e-15);
+  EXPECT_LT(worst.log_exp, 1e-15);
+  EXPECT_LT(worst.exp_log, 1e-15);
+}
