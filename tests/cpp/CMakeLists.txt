@@ -21,6 +21,7 @@ include(GoogleTest)
 kinema_add_test(test_so3 test_so3.cpp)
 kinema_add_test(test_euler test_euler.cpp)
 kinema_add_test(test_quaternion test_quaternion.cpp)
+kinema_add_test(test_groups test_groups.cpp)
 
 if(Boost_FOUND)
   kinema_add_test(test_accuracy test_accuracy.cpp)
@@ -38,3 +39,25 @@ endif()
 
 add_test(NAME install_and_consume
          COMMAND ${CMAKE_SOURCE_DIR}/tests/install/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+
+# Kinematics (rates, attitude and twist integration) and frame-checked poses.
+kinema_add_test(test_kinematics_rates test_kinematics_rates.cpp)
+kinema_add_test(test_kinematics_integration test_kinematics_integration.cpp)
+
+# Pose graphs: g2o I/O and whitening (no Ceres), Ceres manifolds/residuals and the optimiser.
+kinema_add_test(test_g2o test_g2o.cpp)
+target_compile_definitions(test_g2o PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(Ceres_FOUND)
+  kinema_add_test(test_ceres_residuals test_ceres_residuals.cpp)
+  target_link_libraries(test_ceres_residuals PRIVATE Ceres::ceres)
+  if(TARGET GTest::gmock)  # Ceres's manifold_test_utils.h needs gMock (libgmock-dev)
+    target_link_libraries(test_ceres_residuals PRIVATE GTest::gmock)
+    target_compile_definitions(test_ceres_residuals PRIVATE KINEMA_HAVE_GMOCK=1)
+  endif()
+  kinema_add_test(test_pgo test_pgo.cpp)
+  target_link_libraries(test_pgo PRIVATE Ceres::ceres)
+  target_compile_definitions(test_pgo PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+else()
+  kinema_skip_test(test_ceres_residuals "Ceres >= 2.1 not found (install libceres-dev)")
+  kinema_skip_test(test_pgo "Ceres >= 2.1 not found (install libceres-dev)")
+endif()

@@ -2,6 +2,8 @@
 // (boost::multiprecision::cpp_bin_float_50). The oracle needs no series branch: at 50 digits
 // sin(θ/2)/θ and atan2(n, w)/n are exact enough at every θ > 0 we test, so it is independent of
 // the double implementation's branches.
+#include <kinema/se2.hpp>
+#include <kinema/se3.hpp>
 #include <kinema/so3.hpp>
 
 #include <boost/multiprecision/cpp_bin_float.hpp>
@@ -141,4 +143,113 @@ TEST(Accuracy, SO3MillionRandomRotations) {
   EXPECT_LT(worst.log_err, 1e-15);
   EXPECT_LT(worst.log_exp, 1e-15);
   EXPECT_LT(worst.exp_log, 1e-15);
+}
+
+// ---- SE(3) and SE(2): the same sweep, with translations of norm 1e-6 … 1e6 ----------------------
+
+namespace {
+
+using M3B = Eigen::Matrix<Big, 3, 3>;
+
+M3B hat_big(const V3B& w) {
+  M3B W;
+  W << Big(0), -w(2), w(1), w(2), Big(0), -w(0), -w(1), w(0), Big(0);
+  return W;
+}
+
+// The lecture's V = I + B θ× + C θ×² and Barfoot's V⁻¹ = I − ½θ× + D θ×², in 50 digits.
+M3B oracle_V(const V3B& w) {
+  const Big t = sqrt(w.squaredNorm());
+  const M3B W = hat_big(w);
+  if (t == 0) return M3B::Identity();
+  const Big B = (1 - cos(t)) / (t * t), C = (t - sin(t)) / (t * t * t);
+  return M3B::Identity() + B * W + C * W * W;
+}
+M3B oracle_V_inverse(const V3B& w) {
+  const Big t = sqrt(w.squaredNorm());
+  const M3B W = hat_big(w);
+  if (t == 0) return M3B::Identity();
+  const Big D = (1 - (t / 2) * cos(t / 2) / sin(t / 2)) / (t * t);
+  return M3B::Identity() - W / 2 + D * W * W;
+}
+
+struct PoseWorst {
+  double exp_err = 0, log_err = 0, round_trip = 0;
+};
+
+}  // namespace
+
+TEST(Accuracy, SE3SweepAgainstOracle) {
+  auto rng = test::make_rng(43);
+  PoseWorst worst;
+  for (double a : test::special_angles()) {
+    for (double tr : {1e-6, 1e-3, 1.0, 1e3, 1e6}) {
+      PoseWorst here;
+      for (int k = 0; k < 300; ++k) {
+        const Eigen::Vector3d w = test::random_unit_vector<double>(rng) * a;
+        const Eigen::Vector3d u = test::random_unit_vector<double>(rng) * tr;
+        Eigen::Matrix<double, 6, 1> tau;
+        tau << u, w;
+        const SE3d T = SE3d::exp(tau);
+        const double scale = std::max(1.0, tr);
+        // exp: translation against V u in 50 digits (rotation part is SO(3)'s, tested above)
+        here.exp_err = std::max(here.exp_err, max_abs(T.translation().cast<Big>() - oracle_V(w.cast<Big>()) * u.cast<Big>()) / scale);
+        // log of the same double pose, against V⁻¹ t with the oracle's rotation log
+        const V3B wl = oracle_log(T.rotation().quaternion());
+        const Eigen::Matrix<double, 6, 1> l = T.log();
+        const V3B rho_o = oracle_V_inverse(wl) * T.translation().cast<Big>();
+        here.log_err = std::max(here.log_err, max_abs(l.head<3>().cast<Big>() - rho_o) / scale);
+        here.log_err = std::max(here.log_err, max_abs(l.tail<3>().cast<Big>() - wl));
+        if (a < kPi - 1e-6) here.round_trip = std::max(here.round_trip, (l - tau).cwiseAbs().maxCoeff() / scale);
+      }
+      std::printf("[accuracy] SE3 theta %-10.3g |rho| %-7.0e exp %.3g  log %.3g  log(exp)-tau %.3g (relative to max(1,|rho|))\n",
+                  a, tr, here.exp_err, here.log_err, here.round_trip);
+      worst.exp_err = std::max(worst.exp_err, here.exp_err);
+      worst.log_err = std::max(worst.log_err, here.log_err);
+      worst.round_trip = std::max(worst.round_trip, here.round_trip);
+    }
+  }
+  std::printf("[accuracy] SE3 worst: exp %.3g  log %.3g  log(exp)-tau %.3g\n", worst.exp_err, worst.log_err, worst.round_trip);
+  EXPECT_LT(worst.exp_err, 1e-15);
+  EXPECT_LT(worst.log_err, 1e-15);
+  EXPECT_LT(worst.round_trip, 1e-15);
+}
+
+TEST(Accuracy, SE2SweepAgainstOracle) {
+  auto rng = test::make_rng(44);
+  PoseWorst worst;
+  for (double a : test::special_angles()) {
+    for (double tr : {1e-6, 1e-3, 1.0, 1e3, 1e6}) {
+      for (int k = 0; k < 300; ++k) {
+        const double th = (k % 2 ? a : -a);
+        const double phi = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
+        const Eigen::Vector3d tau(tr * std::cos(phi), tr * std::sin(phi), th);
+        const SE2d T = SE2d::exp(tau);
+        const double scale = std::max(1.0, tr);
+        const Big t = Big(th), ux = Big(tau(0)), uy = Big(tau(1));
+        Big A = 1, B = 0;
+        if (t != 0) {
+          A = sin(t) / t;
+          B = (1 - cos(t)) / t;
+        }
+        const Big tx = A * ux - B * uy, ty = B * ux + A * uy;
+        worst.exp_err = std::max(worst.exp_err, std::max(std::abs(double(Big(T.translation().x()) - tx)),
+                                                         std::abs(double(Big(T.translation().y()) - ty))) / scale);
+        // log of the same double pose, in 50 digits: θ = atan2(s, c), ρ = [h θ/2; −θ/2 h] t
+        const Big tl = atan2(Big(T.rotation().imag()), Big(T.rotation().real()));
+        const Big h = tl == 0 ? Big(1) : (tl / 2) * cos(tl / 2) / sin(tl / 2);
+        const Big px = Big(T.translation().x()), py = Big(T.translation().y());
+        const Eigen::Vector3d l = T.log();
+        const double e = std::max({std::abs(double(Big(l(0)) - (h * px + tl / 2 * py))),
+                                   std::abs(double(Big(l(1)) - (-tl / 2 * px + h * py))),
+                                   std::abs(double(Big(l(2)) - tl))});
+        worst.log_err = std::max(worst.log_err, e / scale);
+        if (a < kPi - 1e-6) worst.round_trip = std::max(worst.round_trip, (l - tau).cwiseAbs().maxCoeff() / scale);
+      }
+    }
+  }
+  std::printf("[accuracy] SE2 worst: exp %.3g  log %.3g  log(exp)-tau %.3g\n", worst.exp_err, worst.log_err, worst.round_trip);
+  EXPECT_LT(worst.exp_err, 1e-15);
+  EXPECT_LT(worst.log_err, 1e-15);
+  EXPECT_LT(worst.round_trip, 1e-15);
 }

@@ -1,0 +1,102 @@
+// The trigonometric coefficient functions that appear in exp, log and the Jacobians of every
+// group, each written once with its Taylor branch. Arguments are θ² (no square root below the
+// threshold, so automatic differentiation stays exact at θ = 0) and θ = sqrt(θ²) above it.
+//
+//   sinc(θ)          A = sin θ / θ
+//   versine_coeff    B = (1 − cos θ) / θ²          = 2 sin²(θ/2) / θ²  (no cancellation)
+//   sine_defect      C = (θ − sin θ) / θ³
+//   cot_defect       D = (1 − (θ/2) cot(θ/2)) / θ²   (SO(3) inverse Jacobian, SE(3) V⁻¹)
+//
+// Above the threshold the closed forms of A and B are exact to a few ulps. C and D cancel: their
+// closed forms lose about ε/θ² relative, so they switch at Constants::jacobian_series_angle,
+// where the series below are truncated after the first term under one ulp.
+#pragma once
+
+#include <cmath>
+
+#include "kinema/core/scalar.hpp"
+
+namespace kinema::series {
+
+// Holds θ² and (lazily) θ, and whether θ is below a threshold.
+template <class S>
+struct Angle {
+  S theta_sq;
+  S theta;  // valid only when !tiny (computed with sqrt)
+  bool tiny;   // θ < Constants::small_angle: the short series of A and B apply
+  bool small;  // θ < Constants::jacobian_series_angle: the long series of C, D apply
+  explicit Angle(const S& t2) : theta_sq(t2) {
+    using std::sqrt;
+    const real_t<S> v = value_of(t2);
+    const real_t<S> tiny_thr = constants<S>::small_angle, small_thr = constants<S>::jacobian_series_angle;
+    tiny = v < tiny_thr * tiny_thr;
+    small = v < small_thr * small_thr;
+    theta = tiny ? S(0) : sqrt(t2);
+  }
+};
+
+// A = sin θ / θ = 1 − θ²/6 + θ⁴/120 − …
+template <class S>
+S sinc(const Angle<S>& a) {
+  using std::sin;
+  if (a.tiny) return S(1) - a.theta_sq / S(6) + a.theta_sq * a.theta_sq / S(120);
+  return sin(a.theta) / a.theta;
+}
+
+// B = (1 − cos θ)/θ² = 1/2 − θ²/24 + θ⁴/720 − …, evaluated as 2 sin²(θ/2)/θ².
+template <class S>
+S versine_coeff(const Angle<S>& a) {
+  using std::sin;
+  if (a.tiny) return S(0.5) - a.theta_sq / S(24) + a.theta_sq * a.theta_sq / S(720);
+  const S s = sin(a.theta / S(2)) / a.theta;
+  return S(2) * s * s;
+}
+
+// Horner evaluation of Σ c_k x^k.
+template <class S, size_t N>
+S horner(const S& x, const double (&c)[N]) {
+  S r(c[N - 1]);
+  for (size_t k = N - 1; k-- > 0;) r = r * x + S(c[k]);
+  return r;
+}
+
+// C = (θ − sin θ)/θ³ = Σ (−1)^k θ^{2k} / (2k+3)!
+template <class S>
+S sine_defect(const Angle<S>& a) {
+  using std::sin;
+  if (a.small) {
+    static constexpr double c[] = {1.0 / 6, -1.0 / 120, 1.0 / 5040, -1.0 / 362880, 1.0 / 39916800,
+                                   -1.0 / 6227020800.0, 1.0 / 1307674368000.0};
+    return horner(a.theta_sq, c);
+  }
+  const S& t = a.theta;
+  return (t - sin(t)) / (t * a.theta_sq);
+}
+
+template <class S>
+S cot_defect(const Angle<S>& a);
+
+// (θ/2) cot(θ/2) = 1 − θ²/12 − θ⁴/720 − θ⁶/30240 − θ⁸/1209600 − θ¹⁰/47900160 − …
+// (from y cot y = 1 − y²/3 − y⁴/45 − 2y⁶/945 − y⁸/4725 − 2y¹⁰/93555 − 1382y¹²/638512875 − …
+// with y = θ/2; the series of D below is the same one shifted). Singular at θ = 2π only.
+template <class S>
+S half_theta_cot(const Angle<S>& a) {
+  using std::cos;
+  using std::sin;
+  if (a.small) return S(1) - a.theta_sq * cot_defect(a);
+  const S h = a.theta / S(2);
+  return h * cos(h) / sin(h);
+}
+
+// D = (1 − (θ/2) cot(θ/2))/θ² = 1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600 + θ⁸/47900160 + …
+template <class S>
+S cot_defect(const Angle<S>& a) {
+  if (a.small) {
+    static constexpr double c[] = {1.0 / 12,      1.0 / 720,      1.0 / 30240,
+                                   1.0 / 1209600, 1.0 / 47900160, 1382.0 / 2615348736000.0};
+    return horner(a.theta_sq, c);
+  }
+  return (S(1) - half_theta_cot(a)) / a.theta_sq;
+}
+
+}  // namespace kinema::series

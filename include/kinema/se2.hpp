@@ -1,0 +1,163 @@
+// SE(2): rigid transformations of the plane, stored as SO(2) (cos θ, sin θ) and a translation.
+// Tangent τ = (ρx, ρy, θ), translation part first.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <random>
+
+#include "kinema/core/errors.hpp"
+#include "kinema/core/lie_group_base.hpp"
+#include "kinema/core/series.hpp"
+#include "kinema/so2.hpp"
+
+namespace kinema {
+
+template <class Scalar>
+class SE2;
+
+template <class Scalar_>
+struct LieGroupTraits<SE2<Scalar_>> {
+  using Scalar = Scalar_;
+  static constexpr int DoF = 3;
+  static constexpr int Dim = 2;
+  static constexpr int MatrixDim = 3;
+  static constexpr bool has_translation = true;
+  using Storage = Eigen::Matrix<Scalar, 4, 1>;  // tx ty cos sin
+  template <class NewScalar>
+  using Rebind = SE2<NewScalar>;
+};
+
+template <class Scalar_>
+class SE2 : public LieGroupBase<SE2<Scalar_>> {
+  using Base = LieGroupBase<SE2<Scalar_>>;
+
+ public:
+  using Scalar = Scalar_;
+  using Real = real_t<Scalar>;
+  using Base::act;
+  using Tangent = typename Base::Tangent;
+  using Point = typename Base::Point;
+  using AdjointMatrix = typename Base::AdjointMatrix;
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Matrix2 = Eigen::Matrix<Scalar, 2, 2>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Rotation = SO2<Scalar>;
+  using Storage = typename LieGroupTraits<SE2>::Storage;
+
+  SE2() : t_(Vector2::Zero()) {}
+  SE2(const Rotation& R, const Vector2& t) : t_(t), R_(R) {}
+  // (x, y, θ): the pose of g2o's VERTEX_SE2 and EDGE_SE2 lines.
+  static SE2 from_xytheta(const Scalar& x, const Scalar& y, const Scalar& theta) {
+    return SE2(Rotation::from_angle(theta), Vector2(x, y));
+  }
+  static SE2 identity() { return SE2(); }
+
+  static SE2 from_matrix(const Matrix3& M, const Real& tol = constants<Scalar>::orthonormality_tolerance) {
+    if (!all_finite(M)) detail::fail("SE2::from_matrix: matrix has a non-finite entry (NaN or Inf)");
+    const Real last = value_of((M.row(2) - Eigen::Matrix<Scalar, 1, 3>(Scalar(0), Scalar(0), Scalar(1))).cwiseAbs().maxCoeff());
+    if (last > tol) detail::fail("SE2::from_matrix: last row is (", M.row(2), "), expected (0 0 1)");
+    const std::string err = rotation_matrix_error(M.template topLeftCorner<2, 2>(), tol);
+    if (!err.empty()) detail::fail("SE2::from_matrix: rotation block: ", err);
+    return from_matrix_unchecked(M);
+  }
+  static SE2 from_matrix_unchecked(const Matrix3& M) {
+    return SE2(Rotation::from_matrix_unchecked(M.template topLeftCorner<2, 2>()), M.template topRightCorner<2, 1>());
+  }
+  static SE2 from_isometry(const Eigen::Transform<Scalar, 2, Eigen::Isometry>& T,
+                           const Real& tol = constants<Scalar>::orthonormality_tolerance) {
+    return from_matrix(T.matrix(), tol);
+  }
+  // Rotation uniform on SO(2); translation ~ N(0, σ² I).
+  template <class Generator>
+  static SE2 random(Generator& gen, const Real& translation_stddev = Real(1)) {
+    std::normal_distribution<Real> normal(Real(0), translation_stddev);
+    const Rotation R = Rotation::random(gen);
+    const Eigen::Matrix<Real, 2, 1> t(normal(gen), normal(gen));
+    return SE2(R, t.template cast<Scalar>());
+  }
+  // Rotation uniform on SO(2); translation drawn by the caller's sampler: Vector2 sampler(gen).
+  template <class Generator, class TranslationSampler,
+            std::enable_if_t<std::is_invocable_v<TranslationSampler&, Generator&>, int> = 0>
+  static SE2 random(Generator& gen, TranslationSampler&& sample_translation) {
+    const Rotation R = Rotation::random(gen);
+    return SE2(R, Vector2(sample_translation(gen)));
+  }
+
+  const Rotation& rotation() const { return R_; }
+  Rotation& rotation() { return R_; }
+  const Vector2& translation() const { return t_; }
+  Vector2& translation() { return t_; }
+  Scalar angle() const { return R_.angle(); }
+  Matrix2 rotation_matrix() const { return R_.matrix(); }
+  Matrix3 matrix() const {
+    Matrix3 M = Matrix3::Identity();
+    M.template topLeftCorner<2, 2>() = R_.matrix();
+    M.template topRightCorner<2, 1>() = t_;
+    return M;
+  }
+  Eigen::Transform<Scalar, 2, Eigen::Isometry> to_isometry() const {
+    Eigen::Transform<Scalar, 2, Eigen::Isometry> T;
+    T.matrix() = matrix();
+    return T;
+  }
+
+  SE2 inverse() const {
+    const Rotation Ri = R_.inverse();
+    return SE2(Ri, -(Ri * t_));
+  }
+  SE2 compose(const SE2& o) const { return SE2(R_ * o.R_, t_ + R_ * o.t_); }
+  Point act(const Point& p) const { return R_ * p + t_; }
+
+  // Exp(ρ, θ) = (Exp(θ), V ρ), V = [A −B; B A], A = sin θ/θ, B = (1 − cos θ)/θ
+  // (Solà et al. 2018, eqs. 156-158).
+  static SE2 exp(const Tangent& tau) {
+    const series::Angle<Scalar> a(tau(2) * tau(2));
+    const Scalar A = series::sinc(a), B = tau(2) * series::versine_coeff(a);
+    const Vector2 t(A * tau(0) - B * tau(1), B * tau(0) + A * tau(1));
+    return SE2(Rotation::from_angle(tau(2)), t);
+  }
+  // Log: θ = angle, ρ = V⁻¹ t with V⁻¹ = [h θ/2; −θ/2 h],
+  // h = (θ/2) cot(θ/2) (inverse of the 2×2 V above; regular on (−2π, 2π)).
+  Tangent log() const {
+    const Scalar theta = R_.angle();
+    const series::Angle<Scalar> a(theta * theta);
+    const Scalar h = series::half_theta_cot(a), half = theta / Scalar(2);
+    return Tangent(h * t_.x() + half * t_.y(), -half * t_.x() + h * t_.y(), theta);
+  }
+
+  static Matrix3 hat(const Tangent& tau) {
+    Matrix3 M;
+    M << Scalar(0), -tau(2), tau(0), tau(2), Scalar(0), tau(1), Scalar(0), Scalar(0), Scalar(0);
+    return M;
+  }
+  static Tangent vee(const Matrix3& M) { return Tangent(M(0, 2), M(1, 2), Scalar(0.5) * (M(1, 0) - M(0, 1))); }
+  // Ad = [R  (t_y, −t_x)ᵀ; 0 0 1] (Solà et al. 2018, eq. 159).
+  AdjointMatrix Adjoint() const {
+    AdjointMatrix A = AdjointMatrix::Identity();
+    A.template topLeftCorner<2, 2>() = R_.matrix();
+    A(0, 2) = t_.y();
+    A(1, 2) = -t_.x();
+    return A;
+  }
+  // ad_(ρ, θ) = [0 −θ ρy; θ 0 −ρx; 0 0 0].
+  static AdjointMatrix adjoint(const Tangent& tau) {
+    AdjointMatrix A;
+    A << Scalar(0), -tau(2), tau(1), tau(2), Scalar(0), -tau(0), Scalar(0), Scalar(0), Scalar(0);
+    return A;
+  }
+
+  Storage storage() const { return Storage(t_.x(), t_.y(), R_.real(), R_.imag()); }
+  static SE2 from_storage_unchecked(const Storage& s) {
+    return SE2(Rotation::from_storage_unchecked(s.template tail<2>()), s.template head<2>());
+  }
+
+ private:
+  Vector2 t_;
+  Rotation R_;
+};
+
+using SE2d = SE2<double>;
+using SE2f = SE2<float>;
+
+}  // namespace kinema

@@ -1,0 +1,192 @@
+// SE(3): rigid transformations of 3-space, stored as a unit quaternion and a translation.
+//
+// T_AB maps coordinates in B to A: p_A = T_AB * p_B = R_AB p_B + t_AB. Tangent τ = (ρ, θ),
+// translation part first (docs/conventions.md). Parameter vector (tx, ty, tz, qx, qy, qz, qw).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <random>
+
+#include "kinema/core/errors.hpp"
+#include "kinema/core/lie_group_base.hpp"
+#include "kinema/core/series.hpp"
+#include "kinema/so3.hpp"
+
+namespace kinema {
+
+template <class Scalar>
+class SE3;
+
+template <class Scalar_>
+struct LieGroupTraits<SE3<Scalar_>> {
+  using Scalar = Scalar_;
+  static constexpr int DoF = 6;
+  static constexpr int Dim = 3;
+  static constexpr int MatrixDim = 4;
+  static constexpr bool has_translation = true;
+  using Storage = Eigen::Matrix<Scalar, 7, 1>;  // tx ty tz qx qy qz qw
+  template <class NewScalar>
+  using Rebind = SE3<NewScalar>;
+};
+
+template <class Scalar_>
+class SE3 : public LieGroupBase<SE3<Scalar_>> {
+  using Base = LieGroupBase<SE3<Scalar_>>;
+
+ public:
+  using Scalar = Scalar_;
+  using Real = real_t<Scalar>;
+  using Base::act;
+  using Tangent = typename Base::Tangent;
+  using Point = typename Base::Point;
+  using AdjointMatrix = typename Base::AdjointMatrix;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Matrix4 = Eigen::Matrix<Scalar, 4, 4>;
+  using Rotation = SO3<Scalar>;
+  using Storage = typename LieGroupTraits<SE3>::Storage;
+  using Parameters = Storage;
+
+  SE3() : t_(Vector3::Zero()) {}
+  SE3(const Rotation& R, const Vector3& t) : t_(t), R_(R) {}
+  static SE3 identity() { return SE3(); }
+
+  // ---- construction ------------------------------------------------------------------------
+  // Checked: last row (0 0 0 1) within tol and a valid rotation block; the message says which.
+  static SE3 from_matrix(const Matrix4& M, const Real& tol = constants<Scalar>::orthonormality_tolerance) {
+    if (!all_finite(M)) detail::fail("SE3::from_matrix: matrix has a non-finite entry (NaN or Inf)");
+    using std::abs;
+    const Real last = value_of((M.row(3) - Eigen::Matrix<Scalar, 1, 4>(Scalar(0), Scalar(0), Scalar(0), Scalar(1)))
+                                   .cwiseAbs()
+                                   .maxCoeff());
+    if (last > tol)
+      detail::fail("SE3::from_matrix: last row is (", M.row(3), "), expected (0 0 0 1)");
+    const std::string err = rotation_matrix_error(M.template topLeftCorner<3, 3>(), tol);
+    if (!err.empty()) detail::fail("SE3::from_matrix: rotation block: ", err);
+    return from_matrix_unchecked(M);
+  }
+  static SE3 from_matrix_unchecked(const Matrix4& M) {
+    return SE3(Rotation::from_matrix_unchecked(M.template topLeftCorner<3, 3>()), M.template topRightCorner<3, 1>());
+  }
+  // (tx, ty, tz, qx, qy, qz, qw), quaternion norm checked like SO3::from_quaternion.
+  static SE3 from_parameters(const Parameters& p, const Real& tol = constants<Scalar>::quaternion_norm_tolerance) {
+    if (!all_finite(p)) detail::fail("SE3::from_parameters: non-finite entry in ", p.transpose(), " (tx ty tz qx qy qz qw)");
+    return SE3(Rotation::from_xyzw(p.template tail<4>(), tol), p.template head<3>());
+  }
+  static SE3 from_parameters_unchecked(const Parameters& p) { return from_storage_unchecked(p); }
+  static SE3 from_isometry(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T,
+                           const Real& tol = constants<Scalar>::orthonormality_tolerance) {
+    return from_matrix(T.matrix(), tol);
+  }
+  // Rotation uniform on SO(3); translation ~ N(0, σ² I).
+  template <class Generator>
+  static SE3 random(Generator& gen, const Real& translation_stddev = Real(1)) {
+    std::normal_distribution<Real> normal(Real(0), translation_stddev);
+    const Rotation R = Rotation::random(gen);
+    const Eigen::Matrix<Real, 3, 1> t(normal(gen), normal(gen), normal(gen));
+    return SE3(R, t.template cast<Scalar>());
+  }
+  // Rotation uniform on SO(3); translation drawn by the caller's sampler: Vector3 sampler(gen).
+  template <class Generator, class TranslationSampler,
+            std::enable_if_t<std::is_invocable_v<TranslationSampler&, Generator&>, int> = 0>
+  static SE3 random(Generator& gen, TranslationSampler&& sample_translation) {
+    const Rotation R = Rotation::random(gen);
+    return SE3(R, Vector3(sample_translation(gen)));
+  }
+
+  // ---- access ------------------------------------------------------------------------------
+  const Rotation& rotation() const { return R_; }
+  Rotation& rotation() { return R_; }
+  const Vector3& translation() const { return t_; }
+  Vector3& translation() { return t_; }
+  Matrix3 rotation_matrix() const { return R_.matrix(); }
+  Matrix4 matrix() const {
+    Matrix4 M = Matrix4::Identity();
+    M.template topLeftCorner<3, 3>() = R_.matrix();
+    M.template topRightCorner<3, 1>() = t_;
+    return M;
+  }
+  Eigen::Transform<Scalar, 3, Eigen::Isometry> to_isometry() const {
+    Eigen::Transform<Scalar, 3, Eigen::Isometry> T;
+    T.matrix() = matrix();
+    return T;
+  }
+  Parameters parameters() const {
+    Parameters p;
+    p << t_, R_.xyzw();
+    return p;
+  }
+
+  // ---- group -------------------------------------------------------------------------------
+  SE3 inverse() const {
+    const Rotation Ri = R_.inverse();
+    return SE3(Ri, -(Ri * t_));
+  }
+  SE3 compose(const SE3& o) const { return SE3(R_ * o.R_, t_ + R_ * o.t_); }
+  Point act(const Point& p) const { return R_ * p + t_; }
+
+  // ---- Lie algebra -------------------------------------------------------------------------
+  // Exp(ρ, θ) = (Exp(θ), V ρ), V = I + B θ× + C θ×² with B = (1 − cos θ)/θ², C = (θ − sin θ)/θ³
+  // (the lecture's closed form; Barfoot 2017 eq. 7.86; Solà et al. 2018 eqs. 172, 174).
+  static SE3 exp(const Tangent& tau) {
+    const Vector3 rho = tau.template head<3>(), theta = tau.template tail<3>();
+    const series::Angle<Scalar> a(theta.squaredNorm());
+    const Vector3 w = theta.cross(rho);
+    const Vector3 t = rho + series::versine_coeff(a) * w + series::sine_defect(a) * theta.cross(w);
+    return SE3(Rotation::exp(theta), t);
+  }
+  // Log(T) = (V⁻¹ t, Log(R)), V⁻¹ = I − ½ θ× + D θ×² with D = (1 − (θ/2) cot(θ/2))/θ²
+  // (Barfoot 2017 eq. 7.85 in closed form; D is regular on [0, π]).
+  Tangent log() const {
+    const Vector3 theta = R_.log();
+    const series::Angle<Scalar> a(theta.squaredNorm());
+    const Vector3 w = theta.cross(t_);
+    Tangent tau;
+    tau.template head<3>() = t_ - Scalar(0.5) * w + series::cot_defect(a) * theta.cross(w);
+    tau.template tail<3>() = theta;
+    return tau;
+  }
+
+  // hat(ρ, θ) = [θ× ρ; 0 0]; generator(i) = hat(e_i) is the lecture's G1…G6 (translations first).
+  static Matrix4 hat(const Tangent& tau) {
+    Matrix4 M = Matrix4::Zero();
+    M.template topLeftCorner<3, 3>() = kinema::hat(tau.template tail<3>());
+    M.template topRightCorner<3, 1>() = tau.template head<3>();
+    return M;
+  }
+  static Tangent vee(const Matrix4& M) {
+    Tangent tau;
+    tau << M.template topRightCorner<3, 1>(), kinema::vee(M.template topLeftCorner<3, 3>());
+    return tau;
+  }
+  // Ad_T = [R  t×R; 0  R] for τ = (ρ, θ) (Solà et al. 2018, eq. 181).
+  AdjointMatrix Adjoint() const {
+    const Matrix3 R = R_.matrix();
+    AdjointMatrix A;
+    A << R, kinema::hat(t_) * R, Matrix3::Zero(), R;
+    return A;
+  }
+  // ad_τ = [θ×  ρ×; 0  θ×] (Barfoot 2017, eq. 7.37 with translation first).
+  static AdjointMatrix adjoint(const Tangent& tau) {
+    const Matrix3 Wx = kinema::hat(tau.template tail<3>());
+    AdjointMatrix A;
+    A << Wx, kinema::hat(tau.template head<3>()), Matrix3::Zero(), Wx;
+    return A;
+  }
+
+  // Storage (tx, ty, tz, qx, qy, qz, qw).
+  Storage storage() const { return parameters(); }
+  static SE3 from_storage_unchecked(const Storage& s) {
+    return SE3(Rotation::from_storage_unchecked(s.template tail<4>()), s.template head<3>());
+  }
+
+ private:
+  Vector3 t_;
+  Rotation R_;
+};
+
+using SE3d = SE3<double>;
+using SE3f = SE3<float>;
+
+}  // namespace kinema
