@@ -1,0 +1,36 @@
+# Compiles one snippet and checks the outcome against the "// expect: <regex>" lines in it:
+# every regex must match the compiler's output and the compilation must fail; a snippet marked
+# "// expect-success" must compile. Run as
+#   cmake -DCOMPILER=... -DSOURCE=... -DINCLUDES="dir1|dir2" -P check_compile.cmake
+file(READ "${SOURCE}" text)
+string(REGEX MATCHALL "// expect: [^\n]*" expect_lines "${text}")
+string(FIND "${text}" "// expect-success" success_marker)
+string(REPLACE "|" ";" include_list "${INCLUDES}")
+set(include_flags "")
+foreach(dir IN LISTS include_list)
+  list(APPEND include_flags "-I${dir}")
+endforeach()
+execute_process(
+  COMMAND "${COMPILER}" -std=c++17 -fsyntax-only ${include_flags} "${SOURCE}"
+  RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(log "${out}${err}")
+if(NOT success_marker EQUAL -1)
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "expected ${SOURCE} to compile, but it failed:\n${log}")
+  endif()
+  message(STATUS "compiled as expected: ${SOURCE}")
+  return()
+endif()
+if(NOT expect_lines)
+  message(FATAL_ERROR "${SOURCE} has no '// expect: <regex>' line")
+endif()
+if(result EQUAL 0)
+  message(FATAL_ERROR "expected ${SOURCE} to fail to compile, but it compiled")
+endif()
+foreach(line IN LISTS expect_lines)
+  string(REGEX REPLACE "^// expect: " "" regex "${line}")
+  if(NOT log MATCHES "${regex}")
+    message(FATAL_ERROR "the compiler's error for ${SOURCE} does not match \"${regex}\":\n${log}")
+  endif()
+  message(STATUS "failed as expected, matching \"${regex}\"")
+endforeach()
