@@ -1,2 +1,4 @@
 add_executable(kinema_demo_rotations rotations_demo.cpp)
 target_link_libraries(kinema_demo_rotations PRIVATE kinema::kinema kinema_warnings)
+add_executable(kinema_example_imu_integration imu_integration.cpp)
+target_link_libraries(kinema_example_imu_integration PRIVATE kinema::kinema kinema_warnings)
