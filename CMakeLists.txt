@@ -6,6 +6,9 @@ option(KINEMA_BUILD_TESTS "Build the C++ tests" ${PROJECT_IS_TOP_LEVEL})
 option(KINEMA_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(KINEMA_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 
+if(SKBUILD)  # pip install: the system Eigen, else the cmeel-eigen wheel
+  include(python/cmake/eigen_fallback.cmake)
+endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(GNUInstallDirs)
 
@@ -44,4 +47,7 @@ if(KINEMA_BUILD_TESTS)
 endif()
 if(KINEMA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(SKBUILD)  # pip install . (scikit-build-core): the Python extension kinema._kinema
+  add_subdirectory(python)
 endif()
