@@ -22,6 +22,7 @@ kinema_add_test(test_so3 test_so3.cpp)
 kinema_add_test(test_euler test_euler.cpp)
 kinema_add_test(test_quaternion test_quaternion.cpp)
 kinema_add_test(test_groups test_groups.cpp)
+kinema_add_test(test_jacobians test_jacobians.cpp)
 
 if(Boost_FOUND)
   kinema_add_test(test_accuracy test_accuracy.cpp)
@@ -43,6 +44,9 @@ add_test(NAME install_and_consume
 # Kinematics (rates, attitude and twist integration) and frame-checked poses.
 kinema_add_test(test_kinematics_rates test_kinematics_rates.cpp)
 kinema_add_test(test_kinematics_integration test_kinematics_integration.cpp)
+kinema_add_test(test_kinematics_twist test_kinematics_twist.cpp)
+kinema_add_test(test_frames test_frames.cpp)
+add_subdirectory(compile_fail)          # frame mismatches must not compile
 
 # Pose graphs: g2o I/O and whitening (no Ceres), Ceres manifolds/residuals and the optimiser.
 kinema_add_test(test_g2o test_g2o.cpp)
