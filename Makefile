@@ -35,6 +35,49 @@ demo: configure
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	@$(MAKE) --no-print-directory test-python
+
+# ---- Python package (pyproject.toml, python/, tests/python/) ------------------------------------
+# `make test-python` creates or refreshes .venv, installs the package with its test extra (an
+# incremental build in build-py/, skipped when no source changed) and runs pytest. Once (until the
+# packaging files change) it also installs the package into a fresh temporary venv with the system
+# Eigen hidden, so that Eigen must come from the cmeel-eigen wheel, and imports it there.
+PYTHON      ?= python3
+VENV        ?= .venv
+VPY         := $(VENV)/bin/python
+PY_SOURCES  := pyproject.toml CMakeLists.txt $(shell find python include -type f 2>/dev/null)
+PY_PACKAGING:= pyproject.toml CMakeLists.txt python/CMakeLists.txt python/cmake/eigen_fallback.cmake
+NOEIGEN_DIR := build-py/no-system-eigen
+
+.PHONY: test-python python-install
+
+$(VPY):
+	$(PYTHON) -m venv $(VENV)
+
+# The build requirements of pyproject.toml, so that the package builds without isolation.
+$(VENV)/.build-deps: pyproject.toml | $(VPY)
+	$(VPY) -m pip install -q --upgrade pip
+	$(VPY) -m pip install -q ninja $$($(VPY) -c "import tomllib; print(' '.join(tomllib.load(open('pyproject.toml', 'rb'))['build-system']['requires']))")
+	touch $@
+
+$(VENV)/.kinema-installed: $(VENV)/.build-deps $(PY_SOURCES)
+	$(VPY) -m pip install -q --no-build-isolation '.[test]'
+	touch $@
+
+python-install: $(VENV)/.kinema-installed
+
+$(NOEIGEN_DIR)/ok: $(PY_PACKAGING)
+	rm -rf $(NOEIGEN_DIR) && mkdir -p $(NOEIGEN_DIR)
+	$(PYTHON) -m venv $(NOEIGEN_DIR)/venv
+	KINEMA_IGNORE_SYSTEM_EIGEN=ON $(NOEIGEN_DIR)/venv/bin/pip install -q . -Cbuild-dir=$(NOEIGEN_DIR)/build
+	grep -q '^Eigen3_DIR.*cmeel.prefix' $(NOEIGEN_DIR)/build/CMakeCache.txt || \
+	  { echo "the no-system-Eigen build did not take Eigen from cmeel-eigen"; exit 1; }
+	cd $(NOEIGEN_DIR) && venv/bin/python -c "import kinema; r = kinema.SO3.from_euler('z', 90, degrees=True); \
+	  assert abs(r.apply([1, 0, 0]) - [0, 1, 0]).max() < 1e-15; print('pip install without a system Eigen: ok')"
+	touch $@
+
+test-python: $(VENV)/.kinema-installed $(NOEIGEN_DIR)/ok
+	$(VPY) -m pytest -q tests/python
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-py
