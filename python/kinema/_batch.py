@@ -363,8 +363,8 @@ class LieGroup:
     def __iter__(self: G) -> Iterator[G]:
         if self._p.ndim == 1:
             raise TypeError(f"Single {type(self).__name__} is not iterable.")
-        for i in range(self._p.shape[0]):
-            yield type(self)._wrap(self._p[i])
+        cls, p = type(self), self._p
+        return (cls._wrap(p[i]) for i in range(p.shape[0]))
 
     def reshape(self: G, *shape: Any) -> G:
         """The same elements with another batch shape.

@@ -358,8 +358,16 @@ struct SO3Ops {
     return run_checked(
         dst(out, 4),
         [=](S* o, const S* p) {
-          const Q in = scalar_first ? Q(p[0], p[1], p[2], p[3]) : Q(p[3], p[0], p[1], p[2]);
-          store((normalize ? G::from_quaternion_normalized(in) : G::from_quaternion(in, S(tol))).quaternion(), o);
+          Q in = scalar_first ? Q(p[0], p[1], p[2], p[3]) : Q(p[3], p[0], p[1], p[2]);
+          if (normalize) {
+            // Scale by the largest component first, so that neither huge (norm overflow) nor tiny
+            // (norm underflow) quaternions are mistaken for zero: only q = 0 is rejected.
+            const S m = in.coeffs().cwiseAbs().maxCoeff();
+            if (std::isfinite(m) && m > S(0)) in.coeffs() /= m;
+            store(G::from_quaternion_normalized(in).quaternion(), o);
+          } else {
+            store(G::from_quaternion(in, S(tol)).quaternion(), o);
+          }
         },
         src(q, 4));
   }
