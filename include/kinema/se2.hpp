@@ -35,8 +35,9 @@ class SE2 : public LieGroupBase<SE2<Scalar_>> {
  public:
   using Scalar = Scalar_;
   using Real = real_t<Scalar>;
-  using Base::act;
+  KINEMA_INHERIT_GROUP_API(Base);
   using Tangent = typename Base::Tangent;
+  using Jacobian = typename Base::Jacobian;
   using Point = typename Base::Point;
   using AdjointMatrix = typename Base::AdjointMatrix;
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
@@ -108,6 +109,45 @@ class SE2 : public LieGroupBase<SE2<Scalar_>> {
   }
   SE2 compose(const SE2& o) const { return SE2(R_ * o.R_, t_ + R_ * o.t_); }
   Point act(const Point& p) const { return R_ * p + t_; }
+  // T·p with J_T = [R  R·(−p_y, p_x)] (2×3) and J_p = R (Solà et al. 2018, App. C).
+  Point act(const Point& p, Eigen::Matrix<Scalar, 2, 3>* J_T, Matrix2* J_p = nullptr) const {
+    const Matrix2 R = R_.matrix();
+    if (J_T) {
+      J_T->template leftCols<2>() = R;
+      J_T->col(2) = R * Vector2(-p.y(), p.x());
+    }
+    if (J_p) *J_p = R;
+    return R * p + t_;
+  }
+  // Jr(ρ, θ) = [A  θB  ρx θC − ρy B; −θB  A  ρx B + ρy θC; 0 0 1] with A = sin θ/θ,
+  // B = (1 − cos θ)/θ², C = (θ − sin θ)/θ³ (Solà et al. 2018, App. C, written with the
+  // series-guarded coefficients: (θ − sin θ)/θ² = θC, (1 − cos θ)/θ = θB).
+  // Its inverse by blocks: the 2×2 block [A θB; −θB A] has inverse [h −θ/2; θ/2 h],
+  // h = (θ/2) cot(θ/2), because A² + θ²B² = 2B and A/(2B) = h.
+  static Jacobian right_jacobian(const Tangent& tau) {
+    const series::Angle<Scalar> a(tau(2) * tau(2));
+    const Scalar th = tau(2), A = series::sinc(a), tB = th * series::versine_coeff(a), B = series::versine_coeff(a);
+    const Scalar tC = th * series::sine_defect(a);
+    Jacobian J;
+    J << A, tB, tau(0) * tC - tau(1) * B,  //
+        -tB, A, tau(0) * B + tau(1) * tC,  //
+        Scalar(0), Scalar(0), Scalar(1);
+    return J;
+  }
+  static Jacobian right_jacobian_inverse(const Tangent& tau) {
+    const series::Angle<Scalar> a(tau(2) * tau(2));
+    const Scalar th = tau(2), B = series::versine_coeff(a), tC = th * series::sine_defect(a);
+    const Scalar h = series::half_theta_cot(a), half = th / Scalar(2);
+    const Vector2 c(tau(0) * tC - tau(1) * B, tau(0) * B + tau(1) * tC);
+    Matrix2 Vi;
+    Vi << h, -half, half, h;
+    const Vector2 top = -(Vi * c);
+    Jacobian J;
+    J << Vi(0, 0), Vi(0, 1), top(0),  //
+        Vi(1, 0), Vi(1, 1), top(1),   //
+        Scalar(0), Scalar(0), Scalar(1);
+    return J;
+  }
 
   // Exp(ρ, θ) = (Exp(θ), V ρ), V = [A −B; B A], A = sin θ/θ, B = (1 − cos θ)/θ
   // (Solà et al. 2018, eqs. 156-158).

@@ -37,8 +37,9 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
  public:
   using Scalar = Scalar_;
   using Real = real_t<Scalar>;
-  using Base::act;
+  KINEMA_INHERIT_GROUP_API(Base);
   using Tangent = typename Base::Tangent;
+  using Jacobian = typename Base::Jacobian;
   using Point = typename Base::Point;
   using AdjointMatrix = typename Base::AdjointMatrix;
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
@@ -125,6 +126,45 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
   }
   SE3 compose(const SE3& o) const { return SE3(R_ * o.R_, t_ + R_ * o.t_); }
   Point act(const Point& p) const { return R_ * p + t_; }
+  // T·p with J_T = [R  −R·hat(p)] (3×6, τ = (ρ, θ)) and J_p = R (Solà et al. 2018, App. D).
+  Point act(const Point& p, Eigen::Matrix<Scalar, 3, 6>* J_T, Matrix3* J_p = nullptr) const {
+    const Matrix3 R = R_.matrix();
+    if (J_T) *J_T << R, -R * kinema::hat(p);
+    if (J_p) *J_p = R;
+    return R * p + t_;
+  }
+
+  // Q(ρ, θ) of Barfoot 2017 eq. 7.86b (Barfoot & Furgale 2014, eq. 102), the off-diagonal block
+  // of the left Jacobian:
+  //   Q = ½ρ× + C (θ×ρ× + ρ×θ× + θ×ρ×θ×) + E (θ×²ρ× + ρ×θ×² − 3 θ×ρ×θ×)
+  //         + F (θ×ρ×θ×² + θ×²ρ×θ×),
+  // with C = (θ − sin θ)/θ³, E = (θ² + 2 cos θ − 2)/(2θ⁴), F = (2θ − 3 sin θ + θ cos θ)/(2θ⁵), each
+  // evaluated with its long series below θ = 1 (core/series.hpp), where the closed forms cancel.
+  static Matrix3 q_block(const Vector3& rho, const Vector3& theta) {
+    const series::Angle<Scalar> a(theta.squaredNorm());
+    const Matrix3 W = kinema::hat(theta), P = kinema::hat(rho);
+    const Matrix3 WP = W * P, PW = P * W, WPW = WP * W;
+    const Matrix3 WWP = W * WP, PWW = PW * W;
+    return Scalar(0.5) * P + series::sine_defect(a) * (WP + PW + WPW) +
+           series::cosine_defect(a) * (WWP + PWW - Scalar(3) * WPW) + series::q_block_coeff(a) * (WPW * W + W * WPW);
+  }
+  // Jr(ρ, θ) = [Jr(θ)  Q(−ρ, −θ); 0  Jr(θ)] and its inverse
+  // [Jr⁻¹(θ)  −Jr⁻¹(θ) Q(−ρ, −θ) Jr⁻¹(θ); 0  Jr⁻¹(θ)] (Barfoot 2017 eqs. 7.85-7.87 with
+  // Jr(τ) = Jl(−τ); Solà et al. 2018, App. D).
+  static Jacobian right_jacobian(const Tangent& tau) {
+    const Vector3 rho = tau.template head<3>(), theta = tau.template tail<3>();
+    const Matrix3 Jr = Rotation::right_jacobian(theta);
+    Jacobian J;
+    J << Jr, q_block(-rho, -theta), Matrix3::Zero(), Jr;
+    return J;
+  }
+  static Jacobian right_jacobian_inverse(const Tangent& tau) {
+    const Vector3 rho = tau.template head<3>(), theta = tau.template tail<3>();
+    const Matrix3 Ji = Rotation::right_jacobian_inverse(theta);
+    Jacobian J;
+    J << Ji, -Ji * q_block(-rho, -theta) * Ji, Matrix3::Zero(), Ji;
+    return J;
+  }
 
   // ---- Lie algebra -------------------------------------------------------------------------
   // Exp(ρ, θ) = (Exp(θ), V ρ), V = I + B θ× + C θ×² with B = (1 − cos θ)/θ², C = (θ − sin θ)/θ³

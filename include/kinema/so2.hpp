@@ -33,8 +33,9 @@ class SO2 : public LieGroupBase<SO2<Scalar_>> {
  public:
   using Scalar = Scalar_;
   using Real = real_t<Scalar>;
-  using Base::act;
+  KINEMA_INHERIT_GROUP_API(Base);
   using Tangent = typename Base::Tangent;  // 1-vector (θ)
+  using Jacobian = typename Base::Jacobian;
   using Point = typename Base::Point;
   using AdjointMatrix = typename Base::AdjointMatrix;
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
@@ -100,6 +101,16 @@ class SO2 : public LieGroupBase<SO2<Scalar_>> {
   Point act(const Point& p) const {
     return Point(z_.x() * p.x() - z_.y() * p.y(), z_.y() * p.x() + z_.x() * p.y());
   }
+  // R·p with J_R = R·[1]× p = R·(−p_y, p_x) (2×1) and J_p = R (Solà et al. 2018, App. A).
+  Point act(const Point& p, Eigen::Matrix<Scalar, 2, 1>* J_R, Matrix2* J_p = nullptr) const {
+    const Point out = act(p);
+    if (J_R) *J_R = Point(-out.y(), out.x());
+    if (J_p) *J_p = matrix();
+    return out;
+  }
+  // SO(2) is commutative: Jr = Jl = 1 (Solà et al. 2018, App. A).
+  static Jacobian right_jacobian(const Tangent&) { return Jacobian::Identity(); }
+  static Jacobian right_jacobian_inverse(const Tangent&) { return Jacobian::Identity(); }
 
   // Exp(θ) = (cos θ, sin θ), Log = atan2(sin, cos) (Solà et al. 2018, eqs. 116-117).
   static SO2 exp(const Tangent& theta) { return from_angle(theta(0)); }

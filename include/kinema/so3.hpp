@@ -11,6 +11,8 @@
 #include "kinema/core/errors.hpp"
 #include "kinema/core/lie_group_base.hpp"
 #include "kinema/core/scalar.hpp"
+#include "kinema/core/series.hpp"
+#include "kinema/kinematics/euler_rates.hpp"
 #include "kinema/rotation/euler.hpp"
 #include "kinema/rotation/matrix.hpp"
 #include "kinema/rotation/quaternion.hpp"
@@ -47,9 +49,10 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
  public:
   using Scalar = Scalar_;
   using Real = real_t<Scalar>;
-  using Base::act;
+  KINEMA_INHERIT_GROUP_API(Base);
   using Tangent = typename Base::Tangent;
   using Point = typename Base::Point;
+  using Jacobian = typename Base::Jacobian;
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   using Vector4 = Eigen::Matrix<Scalar, 4, 1>;
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
@@ -192,6 +195,67 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
   SO3 inverse() const { return SO3(q_.conjugate()); }
   SO3 compose(const SO3& other) const { return SO3(q_ * other.q_); }
   Point act(const Point& p) const { return q_ * p; }
+  // R·p with J_R = −R·hat(p) (right perturbation) and J_p = R (Solà et al. 2018, App. B).
+  Point act(const Point& p, Matrix3* J_R, Matrix3* J_p = nullptr) const {
+    const Matrix3 R = matrix();
+    if (J_R) *J_R = -R * kinema::hat(p);
+    if (J_p) *J_p = R;
+    return R * p;
+  }
+
+  // Jr(θ) = I − B θ× + C θ×², Jr⁻¹(θ) = I + ½ θ× + D θ×² (Solà et al. 2018, App. B;
+  // Barfoot 2017, §7.1.5), with B = (1 − cos θ)/θ², C = (θ − sin θ)/θ³,
+  // D = (1 − (θ/2) cot(θ/2))/θ², each with its series (core/series.hpp). Jr⁻¹ is regular on
+  // [0, 2π): the half-angle cotangent keeps it exact near π.
+  static Jacobian right_jacobian(const Tangent& theta) {
+    const series::Angle<Scalar> a(theta.squaredNorm());
+    const Matrix3 W = kinema::hat(theta);
+    return Matrix3::Identity() - series::versine_coeff(a) * W + series::sine_defect(a) * (W * W);
+  }
+  static Jacobian right_jacobian_inverse(const Tangent& theta) {
+    const series::Angle<Scalar> a(theta.squaredNorm());
+    const Matrix3 W = kinema::hat(theta);
+    return Matrix3::Identity() + Scalar(0.5) * W + series::cot_defect(a) * (W * W);
+  }
+
+  // Euler angles with Jacobians. d(R ⊕ δ)/d(angles) is the matrix E_B that maps Euler-angle
+  // rates to body rates (kinematics/euler_rates.hpp); d(angles)/dδ is its inverse, which does
+  // not exist at gimbal lock: to_euler then throws std::invalid_argument when J is requested.
+  static SO3 from_euler(const EulerSequence& seq, const Vector3& angles, Matrix3* J_angles) {
+    if (J_angles) *J_angles = euler_rates_to_body_rates(seq, angles);
+    return from_euler(seq, angles);
+  }
+  Vector3 to_euler(const EulerSequence& seq, bool* gimbal_lock, Matrix3* J_R) const {
+    const Vector3 angles = to_euler(seq, gimbal_lock);
+    if (J_R) *J_R = body_rates_to_euler_rates(seq, angles);
+    return angles;
+  }
+  // From a quaternion of any non-zero norm, with J_q (3×4, columns x, y, z, w): the right
+  // perturbation δ of R caused by dq is δ = (2/‖q‖)·vec(q̂* ⊗ dq), q̂ = q/‖q‖ (first order).
+  static SO3 from_quaternion_normalized(const QuaternionType& q, Eigen::Matrix<Scalar, 3, 4>* J_q) {
+    const SO3 R = from_quaternion_normalized(q);
+    if (J_q) {
+      const Scalar k = Scalar(2) / q.coeffs().norm();
+      const QuaternionType& u = R.q_;
+      // rows of vec(u* ⊗ dq) as a linear map of dq = (dx, dy, dz, dw)
+      Eigen::Matrix<Scalar, 3, 4> M;
+      M << u.w(), u.z(), -u.y(), -u.x(),  //
+          -u.z(), u.w(), u.x(), -u.y(),   //
+          u.y(), -u.x(), u.w(), -u.z();
+      *J_q = k * M;
+    }
+    return R;
+  }
+  // d q / d δ for q ⊗ Exp(δ): ½ q ⊗ (0, δ), as a 4×3 matrix with rows x, y, z, w.
+  Eigen::Matrix<Scalar, 4, 3> quaternion_jacobian() const {
+    const QuaternionType& u = q_;
+    Eigen::Matrix<Scalar, 4, 3> J;
+    J << u.w(), -u.z(), u.y(),  //
+        u.z(), u.w(), -u.x(),   //
+        -u.y(), u.x(), u.w(),   //
+        -u.x(), -u.y(), -u.z();
+    return Scalar(0.5) * J;
+  }
 
   // ---- Lie algebra -------------------------------------------------------------------------
   // Exp(θ) = (cos(θ/2), sin(θ/2) θ/‖θ‖): Solà et al. 2018, eq. 101 (quaternion form of

@@ -34,8 +34,11 @@ endif()
 if(Ceres_FOUND)
   kinema_add_test(test_jet test_jet.cpp)
   target_link_libraries(test_jet PRIVATE Ceres::ceres)
+  kinema_add_test(test_jacobians_jet test_jacobians_jet.cpp)
+  target_link_libraries(test_jacobians_jet PRIVATE Ceres::ceres)
 else()
   kinema_skip_test(test_jet "Ceres >= 2.1 not found (install libceres-dev)")
+  kinema_skip_test(test_jacobians_jet "Ceres >= 2.1 not found (install libceres-dev)")
 endif()
 
 add_test(NAME install_and_consume

@@ -118,6 +118,24 @@ TEST(Accuracy, SO3ThresholdSweep) {
   EXPECT_LT(worst.log_exp, 2e-18);
 }
 
+TEST(Accuracy, SO3FloatThresholdSweep) {
+  // float's small_angle (3e-2) swept: exp and log in float against double, within a few float ulps.
+  auto rng = test::make_rng(47);
+  const double thr = Constants<float>::small_angle;
+  double worst_exp = 0, worst_log = 0;
+  for (double a = thr / 16; a < thr * 16; a *= 1.01) {
+    const Eigen::Vector3d v = test::random_unit_vector<double>(rng) * a;
+    const Eigen::Vector3f vf = v.cast<float>();
+    const SO3f Rf = SO3f::exp(vf);
+    const SO3d Rd = SO3d::exp(vf.cast<double>());
+    worst_exp = std::max(worst_exp, (Rf.wxyz().cast<double>() - Rd.wxyz()).cwiseAbs().maxCoeff());
+    worst_log = std::max(worst_log, (Rf.log().cast<double>() - vf.cast<double>()).cwiseAbs().maxCoeff() / a);
+  }
+  std::printf("[accuracy] float around small_angle: exp %.3g, log(exp(v)) relative %.3g\n", worst_exp, worst_log);
+  EXPECT_LT(worst_exp, 2e-7);
+  EXPECT_LT(worst_log, 1e-6);
+}
+
 TEST(Accuracy, SO3MillionRandomRotations) {
   auto rng = test::make_rng(42);
   Worst worst;
@@ -252,4 +270,134 @@ TEST(Accuracy, SE2SweepAgainstOracle) {
   EXPECT_LT(worst.exp_err, 1e-15);
   EXPECT_LT(worst.log_err, 1e-15);
   EXPECT_LT(worst.round_trip, 1e-15);
+}
+
+// ---- closed-form Jacobians against the same formulas in 50-digit arithmetic -------------------
+
+namespace {
+
+using M6B = Eigen::Matrix<Big, 6, 6>;
+
+struct BigCoefficients {
+  Big B, C, D, E, F;
+  explicit BigCoefficients(const Big& t) {
+    const Big t2 = t * t;
+    B = (1 - cos(t)) / t2;
+    C = (t - sin(t)) / (t2 * t);
+    D = (1 - (t / 2) * cos(t / 2) / sin(t / 2)) / t2;
+    E = (t2 + 2 * cos(t) - 2) / (2 * t2 * t2);
+    F = (2 * t - 3 * sin(t) + t * cos(t)) / (2 * t2 * t2 * t);
+  }
+};
+
+M3B oracle_so3_jr(const V3B& w) {
+  const BigCoefficients k(sqrt(w.squaredNorm()));
+  const M3B W = hat_big(w);
+  return M3B::Identity() - k.B * W + k.C * W * W;
+}
+M3B oracle_so3_jr_inverse(const V3B& w) {
+  const BigCoefficients k(sqrt(w.squaredNorm()));
+  const M3B W = hat_big(w);
+  return M3B::Identity() + W / 2 + k.D * W * W;
+}
+M3B oracle_q(const V3B& rho, const V3B& w) {
+  const BigCoefficients k(sqrt(w.squaredNorm()));
+  const M3B W = hat_big(w), P = hat_big(rho);
+  return P / 2 + k.C * (W * P + P * W + W * P * W) + k.E * (W * W * P + P * W * W - 3 * W * P * W) +
+         k.F * (W * P * W * W + W * W * P * W);
+}
+template <class M>
+double max_abs_err(const M& analytic, const Eigen::Matrix<Big, M::RowsAtCompileTime, M::ColsAtCompileTime>& oracle) {
+  double m = 0;
+  for (int i = 0; i < analytic.rows(); ++i)
+    for (int j = 0; j < analytic.cols(); ++j) m = std::max(m, std::abs(double(Big(analytic(i, j)) - oracle(i, j))));
+  return m;
+}
+
+double jacobian_errors(const Eigen::Vector3d& w, const Eigen::Vector3d& rho, double& so3, double& se3, double& q) {
+  const V3B wb = w.cast<Big>(), rb = rho.cast<Big>();
+  const M3B Jr = oracle_so3_jr(wb), Jri = oracle_so3_jr_inverse(wb);
+  const M3B Jl = oracle_so3_jr(-wb), Jli = oracle_so3_jr_inverse(-wb);
+  so3 = std::max({so3, max_abs_err(SO3d::right_jacobian(w), Jr), max_abs_err(SO3d::right_jacobian_inverse(w), Jri),
+                  max_abs_err(SO3d::left_jacobian(w), Jl), max_abs_err(SO3d::left_jacobian_inverse(w), Jli)});
+  const M3B Q = oracle_q(rb, wb), Qr = oracle_q(-rb, -wb);
+  q = std::max(q, max_abs_err(SE3d::q_block(rho, w), Q));
+  M6B Jr6 = M6B::Zero(), Jri6 = M6B::Zero(), Jl6 = M6B::Zero(), Jli6 = M6B::Zero();
+  Jr6.topLeftCorner<3, 3>() = Jr6.bottomRightCorner<3, 3>() = Jr;
+  Jr6.topRightCorner<3, 3>() = Qr;
+  Jri6.topLeftCorner<3, 3>() = Jri6.bottomRightCorner<3, 3>() = Jri;
+  Jri6.topRightCorner<3, 3>() = -Jri * Qr * Jri;
+  Jl6.topLeftCorner<3, 3>() = Jl6.bottomRightCorner<3, 3>() = Jl;
+  Jl6.topRightCorner<3, 3>() = Q;
+  Jli6.topLeftCorner<3, 3>() = Jli6.bottomRightCorner<3, 3>() = Jli;
+  Jli6.topRightCorner<3, 3>() = -Jli * Q * Jli;
+  Eigen::Matrix<double, 6, 1> tau;
+  tau << rho, w;
+  se3 = std::max({se3, max_abs_err(SE3d::right_jacobian(tau), Jr6), max_abs_err(SE3d::right_jacobian_inverse(tau), Jri6),
+                  max_abs_err(SE3d::left_jacobian(tau), Jl6), max_abs_err(SE3d::left_jacobian_inverse(tau), Jli6)});
+  return std::max({so3, se3, q});
+}
+
+double se2_jacobian_error(const Eigen::Vector3d& tau) {
+  const Big t = Big(tau(2)), r1 = Big(tau(0)), r2 = Big(tau(1));
+  Eigen::Matrix<Big, 3, 3> J = Eigen::Matrix<Big, 3, 3>::Identity();
+  if (t != 0) {
+    // Solà et al. 2018, App. C, as printed
+    J(0, 0) = J(1, 1) = sin(t) / t;
+    J(0, 1) = (1 - cos(t)) / t;
+    J(1, 0) = (cos(t) - 1) / t;
+    J(0, 2) = (t * r1 - r2 + r2 * cos(t) - r1 * sin(t)) / (t * t);
+    J(1, 2) = (r1 + t * r2 - r1 * cos(t) - r2 * sin(t)) / (t * t);
+  } else {
+    J(0, 2) = -r2 / 2;
+    J(1, 2) = r1 / 2;
+  }
+  const Eigen::Matrix<Big, 3, 3> Ji = J.inverse();
+  return std::max(max_abs_err(SE2d::right_jacobian(tau), J), max_abs_err(SE2d::right_jacobian_inverse(tau), Ji));
+}
+
+}  // namespace
+
+TEST(Accuracy, ClosedFormJacobiansAgainstOracle) {
+  auto rng = test::make_rng(45);
+  double so3 = 0, se3 = 0, q = 0, se2 = 0;
+  std::vector<double> angles{1e-12, 1e-8, 1e-6, 1e-4, 1e-2, 1, kPi / 2, kPi - 1e-4, kPi - 1e-8};
+  std::uniform_real_distribution<double> U(0, kPi);
+  for (int i = 0; i < 300; ++i) angles.push_back(U(rng));
+  for (size_t i = 0; i < angles.size(); ++i) {
+    const double a = angles[i];
+    double s3 = 0, e3 = 0, qq = 0, e2 = 0;
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector3d w = test::random_unit_vector<double>(rng) * a;
+      const Eigen::Vector3d rho = test::random_unit_vector<double>(rng);
+      jacobian_errors(w, rho, s3, e3, qq);
+      e2 = std::max(e2, se2_jacobian_error(Eigen::Vector3d(rho(0), rho(1), k % 2 ? a : -a)));
+    }
+    if (i < 9)
+      std::printf("[accuracy] Jacobians theta %-9.3g SO3 %.3g  SE3 %.3g  Q %.3g  SE2 %.3g\n", a, s3, e3, qq, e2);
+    so3 = std::max(so3, s3);
+    se3 = std::max(se3, e3);
+    q = std::max(q, qq);
+    se2 = std::max(se2, e2);
+  }
+  std::printf("[accuracy] Jacobians worst: SO3 (Jr, Jl, inverses) %.3g  SE3 %.3g  Q block %.3g  SE2 %.3g\n", so3, se3,
+              q, se2);
+  EXPECT_LT(so3, 1e-14);
+  EXPECT_LT(se3, 1e-14);
+  EXPECT_LT(q, 1e-14);
+  EXPECT_LT(se2, 1e-14);
+}
+
+TEST(Accuracy, JacobianThresholdSweep) {
+  // θ across both series thresholds (small_angle = 1e-4 and jacobian_series_angle = 1) on a fine
+  // geometric grid: no zone where the closed forms lose digits.
+  auto rng = test::make_rng(46);
+  double so3 = 0, se3 = 0, q = 0;
+  for (double centre : {Constants<double>::small_angle, Constants<double>::jacobian_series_angle})
+    for (double a = centre / 8; a < centre * 8 && a < kPi; a *= 1.02)
+      jacobian_errors(test::random_unit_vector<double>(rng) * a, test::random_unit_vector<double>(rng), so3, se3, q);
+  std::printf("[accuracy] Jacobians across thresholds: SO3 %.3g  SE3 %.3g  Q %.3g\n", so3, se3, q);
+  EXPECT_LT(so3, 1e-15);
+  EXPECT_LT(se3, 1e-14);
+  EXPECT_LT(q, 1e-15);
 }

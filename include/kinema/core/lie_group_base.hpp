@@ -13,6 +13,15 @@
 //   interpolate(b, t) = X · Exp(t · Log(X⁻¹ · b))
 //   lie_bracket(a, b) = vee(hat(a) hat(b) − hat(b) hat(a))
 //   generator(i)      = hat(e_i)
+//
+// Jacobians (docs/jacobians.md). Every operation has an overload with optional Jacobian outputs:
+// pointers, nullptr for "not wanted", e.g. X.compose(Y, &J_X, &J_Y) or X.log(&J). They are the
+// derivatives of the output with respect to a RIGHT perturbation of each input (X ⊕ δ = X·Exp(δ),
+// vector inputs perturbed additively), Solà et al. 2018 §4. The overloads without Jacobian
+// arguments are separate functions, so asking for none costs nothing. The left-perturbation
+// Jacobians follow from the right ones by the adjoint: left_perturbation_jacobian*() below.
+// A group provides right_jacobian(τ) and right_jacobian_inverse(τ); the left ones are
+// Jl(τ) = Jr(−τ) and Jl⁻¹(τ) = Jr⁻¹(−τ) (Solà et al. 2018, eq. 76).
 #pragma once
 
 #include <Eigen/Core>
@@ -21,6 +30,15 @@
 #include "kinema/core/scalar.hpp"
 
 namespace kinema {
+
+// The operations of the base that a group also spells with its own arguments; a group declares
+// KINEMA_INHERIT_GROUP_API(Base) so that its own overloads do not hide the base's.
+#define KINEMA_INHERIT_GROUP_API(Base) \
+  using Base::act;                     \
+  using Base::compose;                 \
+  using Base::inverse;                 \
+  using Base::exp;                     \
+  using Base::log
 
 template <class Group>
 struct LieGroupTraits;
@@ -81,6 +99,115 @@ class LieGroupBase {
   // Geodesic interpolation; t outside [0, 1] extrapolates.
   Derived interpolate(const Derived& other, const Scalar& t) const {
     return derived().compose(Derived::exp(t * between(other).log()));
+  }
+
+  // ---- the same operations with Jacobians (right perturbations; Solà et al. 2018) ----------
+  // Z = X·Y: J_X = Ad_{Y⁻¹}, J_Y = I (eqs. 170-171).
+  Derived compose(const Derived& other, Jacobian* J_this, Jacobian* J_other) const {
+    if (J_this) *J_this = other.inverse().Adjoint();
+    if (J_other) J_other->setIdentity();
+    return derived().compose(other);
+  }
+  // X⁻¹: J = −Ad_X (eq. 160).
+  Derived inverse(Jacobian* J) const {
+    if (J) *J = -derived().Adjoint();
+    return derived().inverse();
+  }
+  // D = X⁻¹·Y: J_X = −Ad_{D⁻¹}, J_Y = I (from the two above).
+  Derived between(const Derived& other, Jacobian* J_this, Jacobian* J_other = nullptr) const {
+    const Derived D = between(other);
+    if (J_this) *J_this = -D.inverse().Adjoint();
+    if (J_other) J_other->setIdentity();
+    return D;
+  }
+  // Exp(τ): J = Jr(τ) (eq. 79).
+  static Derived exp(const Tangent& tau, Jacobian* J) {
+    if (J) *J = Derived::right_jacobian(tau);
+    return Derived::exp(tau);
+  }
+  // Log(X): J = Jr⁻¹(Log X) (eq. 80).
+  Tangent log(Jacobian* J) const {
+    const Tangent tau = derived().log();
+    if (J) *J = Derived::right_jacobian_inverse(tau);
+    return tau;
+  }
+  // X ⊕ τ: J_X = Ad_{Exp(τ)}⁻¹, J_τ = Jr(τ) (eqs. 179-180 of the arXiv version).
+  Derived plus(const Tangent& tau, Jacobian* J_this, Jacobian* J_tau = nullptr) const {
+    const Derived E = Derived::exp(tau);
+    if (J_this) *J_this = E.inverse().Adjoint();
+    if (J_tau) *J_tau = Derived::right_jacobian(tau);
+    return derived().compose(E);
+  }
+  // X ⊖ Y = τ: J_X = Jr⁻¹(τ), J_Y = −Jl⁻¹(τ) (eqs. 181-182).
+  Tangent minus(const Derived& other, Jacobian* J_this, Jacobian* J_other = nullptr) const {
+    const Tangent tau = minus(other);
+    if (J_this) *J_this = Derived::right_jacobian_inverse(tau);
+    if (J_other) *J_other = -Derived::right_jacobian_inverse(Tangent(-tau));
+    return tau;
+  }
+  // Exp(τ)·X: J_X = I, J_τ = Ad_{X⁻¹}·Jr(τ) (Exp(τ+δ) ≈ Exp(Jl(τ)δ)·Exp(τ) and
+  // Ad_{Exp(−τ)}·Jl(τ) = Jr(τ)).
+  Derived lplus(const Tangent& tau, Jacobian* J_this, Jacobian* J_tau = nullptr) const {
+    if (J_this) J_this->setIdentity();
+    if (J_tau) *J_tau = derived().inverse().Adjoint() * Derived::right_jacobian(tau);
+    return lplus(tau);
+  }
+  // Log(X·Y⁻¹) = τ: J_X = Jr⁻¹(τ)·Ad_Y, J_Y = −Jr⁻¹(τ)·Ad_Y
+  // (X·Exp(δ)·Y⁻¹ = Exp(τ)·Exp(Ad_Y δ)).
+  Tangent lminus(const Derived& other, Jacobian* J_this, Jacobian* J_other = nullptr) const {
+    const Tangent tau = lminus(other);
+    if (J_this || J_other) {
+      const Jacobian J = Derived::right_jacobian_inverse(tau) * other.Adjoint();
+      if (J_this) *J_this = J;
+      if (J_other) *J_other = -J;
+    }
+    return tau;
+  }
+  // Z = X·Exp(t·τ), τ = Y ⊖ X = Log(X⁻¹Y), by the chain rule through plus and minus:
+  //   J_X = Ad_{Exp(tτ)}⁻¹ − t·Jr(tτ)·Jl⁻¹(τ),  J_Y = t·Jr(tτ)·Jr⁻¹(τ),  J_t = Jr(tτ)·τ.
+  Derived interpolate(const Derived& other, const Scalar& t, Jacobian* J_this, Jacobian* J_other = nullptr,
+                      Tangent* J_t = nullptr) const {
+    const Tangent tau = other.minus(derived());
+    const Tangent step = t * tau;
+    const Derived E = Derived::exp(step);
+    if (J_this || J_other || J_t) {
+      const Jacobian Jr_step = Derived::right_jacobian(step);
+      if (J_this) *J_this = E.inverse().Adjoint() - t * Jr_step * Derived::right_jacobian_inverse(Tangent(-tau));
+      if (J_other) *J_other = t * Jr_step * Derived::right_jacobian_inverse(tau);
+      if (J_t) *J_t = Jr_step * tau;
+    }
+    return derived().compose(E);
+  }
+  // Ad_X·τ: J_X = −Ad_X·ad_τ, J_τ = Ad_X (Ad_{X·Exp(δ)} = Ad_X·(I + ad_δ), ad_δ τ = −ad_τ δ).
+  Tangent adjoint_action(const Tangent& tau, Jacobian* J_this = nullptr, Jacobian* J_tau = nullptr) const {
+    const AdjointMatrix Ad = derived().Adjoint();
+    if (J_this) *J_this = -Ad * Derived::adjoint(tau);
+    if (J_tau) *J_tau = Ad;
+    return Ad * tau;
+  }
+
+  // ---- closed-form Jacobians of Exp and their inverses --------------------------------------
+  static Jacobian left_jacobian(const Tangent& tau) { return Derived::right_jacobian(Tangent(-tau)); }
+  static Jacobian left_jacobian_inverse(const Tangent& tau) { return Derived::right_jacobian_inverse(Tangent(-tau)); }
+
+  // ---- left (global) perturbation Jacobians from right ones ---------------------------------
+  // With X ⊕ δ = Exp(δ)·X on an input and an output instead of the right perturbation
+  // (Solà et al. 2018, eq. 47: J^L = Ad_Y · J^R · Ad_X⁻¹):
+  //   group → group:   J^L = Ad_out · J^R · Ad_in⁻¹
+  //   group → vector:  J^L = J^R · Ad_in⁻¹
+  //   vector → group:  J^L = Ad_out · J^R
+  template <class J>
+  static auto left_perturbation_jacobian(const Eigen::MatrixBase<J>& J_right, const Derived& input,
+                                         const Derived& output) {
+    return (output.Adjoint() * J_right * input.inverse().Adjoint()).eval();
+  }
+  template <class J>
+  static auto left_perturbation_jacobian_of_group_input(const Eigen::MatrixBase<J>& J_right, const Derived& input) {
+    return (J_right * input.inverse().Adjoint()).eval();
+  }
+  template <class J>
+  static auto left_perturbation_jacobian_of_group_output(const Eigen::MatrixBase<J>& J_right, const Derived& output) {
+    return (output.Adjoint() * J_right).eval();
   }
 
   // Same element within tol, measured as the norm of the tangent X ⊖ other (for rotations the

@@ -37,7 +37,7 @@ constexpr real_t<Scalar> value_of(const Scalar& x) {
 }
 
 // Numerical constants per real type. Each threshold is justified by a test that sweeps the
-// angle across it (tests/cpp/test_thresholds.cpp).
+// angle across it (tests/cpp/test_accuracy.cpp, the *Threshold* tests).
 template <class Real>
 struct Constants;
 
@@ -46,9 +46,10 @@ struct Constants<double> {
   // Below this rotation angle the exp/log coefficients of SO(3)/SO(2) use their Taylor series
   // (first omitted term θ⁶/46080 is below 1e-28 here, far under one ulp).
   static constexpr double small_angle = 1e-4;
-  // Below this angle the coefficients with cancellation (Jacobians, the SE(3) V and Q blocks)
-  // use their longer Taylor series; above it the closed forms lose at most ~eps/θ² relative.
-  static constexpr double jacobian_series_angle = 0.25;
+  // Below this angle the coefficients with cancellation (Jacobians, the SE(3) V and Q blocks;
+  // core/series.hpp) use their long Taylor series; above it the closed forms lose at most
+  // ~ε/θ⁴ ≤ ε relative.
+  static constexpr double jacobian_series_angle = 1.0;
   // Checked constructors: allowed |‖q‖ − 1| and max |RᵀR − I|.
   static constexpr double quaternion_norm_tolerance = 1e-9;
   static constexpr double orthonormality_tolerance = 1e-9;
@@ -61,21 +62,11 @@ struct Constants<double> {
 template <>
 struct Constants<float> {
   static constexpr float small_angle = 3e-2f;
-  static constexpr float jacobian_series_angle = 0.25f;
+  static constexpr float jacobian_series_angle = 1.0f;
   static constexpr float quaternion_norm_tolerance = 1e-5f;
   static constexpr float orthonormality_tolerance = 1e-5f;
   static constexpr float approx_tolerance = 1e-5f;
   static constexpr float gimbal_lock_tolerance = 1e-7f;
-};
-
-template <>
-struct Constants<long double> {
-  static constexpr long double small_angle = 1e-5L;
-  static constexpr long double jacobian_series_angle = 0.25L;
-  static constexpr long double quaternion_norm_tolerance = 1e-12L;
-  static constexpr long double orthonormality_tolerance = 1e-12L;
-  static constexpr long double approx_tolerance = 1e-13L;
-  static constexpr long double gimbal_lock_tolerance = 1e-7L;
 };
 
 template <class Scalar>

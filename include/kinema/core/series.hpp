@@ -6,10 +6,14 @@
 //   versine_coeff    B = (1 − cos θ) / θ²          = 2 sin²(θ/2) / θ²  (no cancellation)
 //   sine_defect      C = (θ − sin θ) / θ³
 //   cot_defect       D = (1 − (θ/2) cot(θ/2)) / θ²   (SO(3) inverse Jacobian, SE(3) V⁻¹)
+//   cosine_defect    E = (cos θ − 1 + θ²/2) / θ⁴     (SE(3) Q block)
+//   q_block_coeff    F = (2θ − 3 sin θ + θ cos θ) / (2θ⁵)   (SE(3) Q block)
 //
-// Above the threshold the closed forms of A and B are exact to a few ulps. C and D cancel: their
-// closed forms lose about ε/θ² relative, so they switch at Constants::jacobian_series_angle,
-// where the series below are truncated after the first term under one ulp.
+// Above Constants::small_angle the closed forms of A and B are exact to a few ulps. C, D, E, F
+// cancel: their closed forms lose about ε/θ², ε/θ², ε/θ⁴ and ε/θ⁴ relative, so they switch to
+// series below Constants::jacobian_series_angle (θ = 1), with enough terms that the first
+// omitted one is below 1e-18 relative at θ = 1 (coefficients are exact rationals, from the
+// Taylor series of sin and cos and, for D, the Bernoulli numbers).
 #pragma once
 
 #include <cmath>
@@ -65,8 +69,15 @@ template <class S>
 S sine_defect(const Angle<S>& a) {
   using std::sin;
   if (a.small) {
-    static constexpr double c[] = {1.0 / 6, -1.0 / 120, 1.0 / 5040, -1.0 / 362880, 1.0 / 39916800,
-                                   -1.0 / 6227020800.0, 1.0 / 1307674368000.0};
+    static constexpr double c[] = {1.0 / 6,
+                                   -1.0 / 120,
+                                   1.0 / 5040,
+                                   -1.0 / 362880,
+                                   1.0 / 39916800,
+                                   -1.0 / 6227020800.0,
+                                   1.0 / 1307674368000.0,
+                                   -1.0 / 355687428096000.0,
+                                   1.0 / 121645100408832000.0};
     return horner(a.theta_sq, c);
   }
   const S& t = a.theta;
@@ -92,11 +103,61 @@ S half_theta_cot(const Angle<S>& a) {
 template <class S>
 S cot_defect(const Angle<S>& a) {
   if (a.small) {
-    static constexpr double c[] = {1.0 / 12,      1.0 / 720,      1.0 / 30240,
-                                   1.0 / 1209600, 1.0 / 47900160, 1382.0 / 2615348736000.0};
+    static constexpr double c[] = {1.0 / 12,
+                                   1.0 / 720,
+                                   1.0 / 30240,
+                                   1.0 / 1209600,
+                                   1.0 / 47900160,
+                                   691.0 / 1307674368000.0,
+                                   1.0 / 74724249600.0,
+                                   3617.0 / 10670622842880000.0,
+                                   43867.0 / 5109094217170944000.0,
+                                   174611.0 / 802857662698291200000.0,
+                                   77683.0 / 14101100039391805440000.0,
+                                   236364091.0 / 1693824136731743669452800000.0};
     return horner(a.theta_sq, c);
   }
   return (S(1) - half_theta_cot(a)) / a.theta_sq;
+}
+
+// E = (cos θ − 1 + θ²/2)/θ⁴ = Σ (−1)^k θ^{2k} / (2k+4)!
+template <class S>
+S cosine_defect(const Angle<S>& a) {
+  using std::cos;
+  if (a.small) {
+    static constexpr double c[] = {1.0 / 24,
+                                   -1.0 / 720,
+                                   1.0 / 40320,
+                                   -1.0 / 3628800,
+                                   1.0 / 479001600,
+                                   -1.0 / 87178291200.0,
+                                   1.0 / 20922789888000.0,
+                                   -1.0 / 6402373705728000.0,
+                                   1.0 / 2432902008176640000.0};
+    return horner(a.theta_sq, c);
+  }
+  return (cos(a.theta) - S(1) + a.theta_sq / S(2)) / (a.theta_sq * a.theta_sq);
+}
+
+// F = (2θ − 3 sin θ + θ cos θ)/(2θ⁵) = Σ_{k≥2} (−1)^k (k − 1) θ^{2k−4} / (2k+1)!
+template <class S>
+S q_block_coeff(const Angle<S>& a) {
+  using std::cos;
+  using std::sin;
+  if (a.small) {
+    static constexpr double c[] = {1.0 / 120,
+                                   -1.0 / 2520,
+                                   1.0 / 120960,
+                                   -1.0 / 9979200,
+                                   1.0 / 1245404160,
+                                   -1.0 / 217945728000.0,
+                                   1.0 / 50812489728000.0,
+                                   -1.0 / 15205637551104000.0,
+                                   1.0 / 5676771352412160000.0};
+    return horner(a.theta_sq, c);
+  }
+  const S& t = a.theta;
+  return (S(2) * t - S(3) * sin(t) + t * cos(t)) / (S(2) * t * a.theta_sq * a.theta_sq);
 }
 
 }  // namespace kinema::series
