@@ -55,6 +55,10 @@ def as_float_array(x: Any, name: str) -> np.ndarray:
     float64 and float32 stay as they are (no silent upcast); integers and booleans become float64,
     float16 becomes float32; any other dtype is a TypeError that names it.
     """
+    if type(x) is np.ndarray:  # fast path (single-element calls): identity checks only
+        dt = x.dtype
+        if (dt is _F64 or dt is _F32) and x.flags.c_contiguous:
+            return x
     a = np.asarray(x)
     dt = a.dtype
     if dt == _F64 or dt == _F32:
@@ -426,7 +430,7 @@ class LieGroup:
     def __mul__(self: G, other: Any) -> G:
         if type(other) is type(self):
             a, b = self._p, other._p
-            if a.shape == b.shape and a.dtype == b.dtype:
+            if a.dtype is b.dtype and a.shape == b.shape:  # fast path: no broadcasting, no cast
                 out = np.empty_like(a)
                 self._k_compose(a, b, out)
                 obj = object.__new__(type(self))
@@ -474,6 +478,10 @@ class LieGroup:
         """
         v = as_float_array(points, "act")
         a = self._p
+        if a.ndim == 1 and v.ndim == 1 and v.shape[0] == self._Dim and v.dtype is a.dtype:
+            out = np.empty_like(v)  # fast path: one element, one point
+            self._k_act(a, v, out, inverse)
+            return out
         if v.ndim == 0 or v.shape[-1] != self._Dim:
             raise ValueError(
                 f"act: expected points of shape ({self._Dim},) or (..., {self._Dim}), got {v.shape}"
