@@ -68,3 +68,8 @@ else()
   kinema_skip_test(test_ceres_residuals "Ceres >= 2.1 not found (install libceres-dev)")
   kinema_skip_test(test_pgo "Ceres >= 2.1 not found (install libceres-dev)")
 endif()
+
+# Reliability (issue 8): TUM/KITTI/EuRoC readers and the fuzzers' regression inputs; bad input
+# at every public entry point.
+kinema_add_test(test_trajectory_io test_trajectory_io.cpp)
+target_compile_definitions(test_trajectory_io PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

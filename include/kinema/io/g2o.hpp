@@ -33,26 +33,11 @@
 #include <unordered_map>
 #include <vector>
 
+#include "kinema/io/parse.hpp"
+
 namespace kinema::io {
 
-// A g2o parse error: what() is "FILE:LINE: RECORD field 'NAME': PROBLEM".
-class ParseError : public std::runtime_error {
- public:
-  ParseError(std::string file, int line, std::string field, const std::string& message)
-      : std::runtime_error(file + ":" + std::to_string(line) + ": " +
-                           (field.empty() ? std::string() : "field '" + field + "': ") + message),
-        file_(std::move(file)),
-        line_(line),
-        field_(std::move(field)) {}
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }          // 1-based; 0 for errors about the whole file
-  const std::string& field() const { return field_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string field_;
-};
+// Errors are kinema::io::ParseError (io/parse.hpp): "FILE:LINE: field 'RECORD NAME': PROBLEM".
 
 // A pose as g2o stores it: 3-D translation + unit quaternion, or 2-D translation + angle.
 template <int D>
@@ -134,14 +119,7 @@ struct LineReader {
   }
 
   double number(const std::string& field) {
-    const std::string tok = token(field);
-    errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end != '\0') fail(field, "expected a number, got '" + tok + "'");
-    if (!std::isfinite(v) || errno == ERANGE)
-      fail(field, "expected a finite number, got '" + tok + "'");
-    return v;
+    return parse_finite_number(token(field), file, line, record + " " + field);
   }
 
   int integer(const std::string& field) { return integer_from(token(field), field); }
