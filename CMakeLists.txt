@@ -4,6 +4,7 @@ project(kinema VERSION 0.1.0 LANGUAGES CXX
 
 option(KINEMA_BUILD_TESTS "Build the C++ tests" ${PROJECT_IS_TOP_LEVEL})
 option(KINEMA_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(KINEMA_BUILD_APPS "Build the kinema command-line program (needs Ceres and CLI11)" ${PROJECT_IS_TOP_LEVEL})
 option(KINEMA_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 
 if(SKBUILD)  # pip install: the system Eigen, else the cmeel-eigen wheel
@@ -40,6 +41,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/kinemaConfig.cmake
 
 if(KINEMA_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(KINEMA_BUILD_APPS)
+  add_subdirectory(apps/kinema)
 endif()
 if(KINEMA_BUILD_TESTS)
   enable_testing()

@@ -14,7 +14,6 @@
 
 #include "kinema/ceres/manifolds.hpp"
 #include "kinema/ceres/residuals.hpp"
-#include "kinema/pgo/lie_jacobians.hpp"
 #include "kinema/pgo/whitening.hpp"
 #include "test_support.hpp"
 
@@ -119,26 +118,7 @@ void check_manifold(const ceres::Manifold& m, const Eigen::VectorXd& x) {
 
 }  // namespace
 
-// ---- the Jacobians written for the residuals ------------------------------------------------
-
-TEST(LieJacobians, InverseTimesJacobianIsIdentity) {
-  for (double angle : test::special_angles()) {
-    const Eigen::Vector3d theta = angle * test::random_unit_vector<double>(rng);
-    if (angle > 3.0) continue;  // Jr is singular at 2π only, but ill-conditioned near π
-    EXPECT_LT((pgo::so3_right_jacobian_inverse(theta) * pgo::so3_right_jacobian(theta) -
-               Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-13) << angle;
-  }
-}
-
-TEST(LieJacobians, QSeriesMatchesClosedFormAtTheSwitch) {
-  for (double phi : {0.02, 0.05, 0.08}) {
-    const auto s = pgo::detail::q_coefficients(phi * phi, true, false);
-    const auto c = pgo::detail::q_coefficients(phi * phi, false, true);
-    EXPECT_NEAR(s.a, c.a, 1e-13) << phi;
-    EXPECT_NEAR(s.b, c.b, 1e-12) << phi;
-    EXPECT_NEAR(s.c, c.c, 1e-10) << phi;  // closed form loses ~ε/φ⁴ relative here
-  }
-}
+// ---- the core Jacobians the residuals use ---------------------------------------------------
 
 // Jr⁻¹(τ) of SE(3) against the numerical derivative of Log: Log(Exp(τ)·Exp(δ)) ≈ τ + Jr⁻¹(τ) δ.
 TEST(LieJacobians, Se3RightJacobianInverseIsTheDerivativeOfLog) {
@@ -153,7 +133,7 @@ TEST(LieJacobians, Se3RightJacobianInverseIsTheDerivativeOfLog) {
       d(i) = h;
       Jn.col(i) = ((T * SE3d::exp(d)).log() - (T * SE3d::exp(-d)).log()) / (2 * h);
     }
-    EXPECT_LT((pgo::se3_right_jacobian_inverse(tau) - Jn).cwiseAbs().maxCoeff(), 1e-8) << angle;
+    EXPECT_LT((SE3d::right_jacobian_inverse(tau) - Jn).cwiseAbs().maxCoeff(), 1e-8) << angle;
   }
 }
 
@@ -168,7 +148,7 @@ TEST(LieJacobians, Se2RightJacobianInverseIsTheDerivativeOfLog) {
       d(i) = h;
       Jn.col(i) = ((T * SE2d::exp(d)).log() - (T * SE2d::exp(-d)).log()) / (2 * h);
     }
-    EXPECT_LT((pgo::se2_right_jacobian_inverse(tau) - Jn).cwiseAbs().maxCoeff(), 1e-8) << angle;
+    EXPECT_LT((SE2d::right_jacobian_inverse(tau) - Jn).cwiseAbs().maxCoeff(), 1e-8) << angle;
   }
 }
 

@@ -13,6 +13,7 @@
 //     ∂r/∂δ_j = Jr⁻¹(r),   ∂r/∂δ_i = −Jr⁻¹(r) · Ad(T_j⁻¹ T_i)
 //   (T_i Exp(δ) gives Z⁻¹ Exp(−δ) T_i⁻¹ T_j = E · Exp(−Ad(T_j⁻¹T_i) δ); then Log's right Jacobian).
 //   prior: ∂r/∂δ = Jr⁻¹(r).   point: T Exp(δ) p ≈ T p + R ρ − R p× θ, so ∂r/∂δ = [R  −R p×].
+// Jr⁻¹ is the core's closed form (SE3::right_jacobian_inverse, SE2::right_jacobian_inverse).
 // Ceres asks for Jacobians w.r.t. the ambient parameters (7 or 4 numbers) and multiplies them by
 // the manifold's PlusJacobian P. The analytic costs return D·P⁺ with P⁺ = MinusJacobian (a left
 // inverse of P, manifolds.hpp), so Ceres sees exactly D in the tangent space. The functors, in
@@ -24,7 +25,6 @@
 #include <Eigen/Core>
 
 #include "kinema/ceres/manifolds.hpp"
-#include "kinema/pgo/lie_jacobians.hpp"
 #include "kinema/se2.hpp"
 #include "kinema/se3.hpp"
 
@@ -126,7 +126,7 @@ class RelativePose3Cost final : public ::ceres::SizedCostFunction<6, 7, 7> {
     const Eigen::Matrix<double, 6, 1> r = (Z_inv_ * Tij).log();
     Eigen::Map<Eigen::Matrix<double, 6, 1>>{residuals} = S_ * r;
     if (!jacobians) return true;
-    const Eigen::Matrix<double, 6, 6> SJ = S_ * pgo::se3_right_jacobian_inverse(r);
+    const Eigen::Matrix<double, 6, 6> SJ = S_ * SE3d::right_jacobian_inverse(r);
     if (jacobians[0]) {
       const Eigen::Matrix<double, 6, 6> Di = -SJ * Tij.inverse().Adjoint();
       residual_detail::RowMajor<6, 7>::Map(jacobians[0]).noalias() = Di * se3_minus_jacobian(parameters[0]);
@@ -151,7 +151,7 @@ class RelativePose2Cost final : public ::ceres::SizedCostFunction<3, 4, 4> {
     const Eigen::Vector3d r = (Z_inv_ * Tij).log();
     Eigen::Map<Eigen::Vector3d>{residuals} = S_ * r;
     if (!jacobians) return true;
-    const Eigen::Matrix3d SJ = S_ * pgo::se2_right_jacobian_inverse(r);
+    const Eigen::Matrix3d SJ = S_ * SE2d::right_jacobian_inverse(r);
     if (jacobians[0]) {
       const Eigen::Matrix3d Di = -SJ * Tij.inverse().Adjoint();
       residual_detail::RowMajor<3, 4>::Map(jacobians[0]).noalias() = Di * se2_minus_jacobian(parameters[0]);
@@ -174,7 +174,7 @@ class PosePrior3Cost final : public ::ceres::SizedCostFunction<6, 7> {
     Eigen::Map<Eigen::Matrix<double, 6, 1>>{residuals} = S_ * r;
     if (jacobians && jacobians[0])
       residual_detail::RowMajor<6, 7>::Map(jacobians[0]).noalias() =
-          S_ * pgo::se3_right_jacobian_inverse(r) * se3_minus_jacobian(parameters[0]);
+          S_ * SE3d::right_jacobian_inverse(r) * se3_minus_jacobian(parameters[0]);
     return true;
   }
 
@@ -191,7 +191,7 @@ class PosePrior2Cost final : public ::ceres::SizedCostFunction<3, 4> {
     Eigen::Map<Eigen::Vector3d>{residuals} = S_ * r;
     if (jacobians && jacobians[0])
       residual_detail::RowMajor<3, 4>::Map(jacobians[0]).noalias() =
-          S_ * pgo::se2_right_jacobian_inverse(r) * se2_minus_jacobian(parameters[0]);
+          S_ * SE2d::right_jacobian_inverse(r) * se2_minus_jacobian(parameters[0]);
     return true;
   }
 

@@ -1,0 +1,22 @@
+# The `kinema` command-line program (subcommand `pgo`). Needs Ceres >= 2.1 and CLI11.
+find_package(Ceres 2.1 QUIET)
+find_package(CLI11 CONFIG QUIET)
+if(NOT Ceres_FOUND OR NOT CLI11_FOUND)
+  message(WARNING "kinema program not built: needs Ceres >= 2.1 (libceres-dev) and CLI11 (libcli11-dev)")
+  return()
+endif()
+
+add_executable(kinema_cli main.cpp)
+set_target_properties(kinema_cli PROPERTIES OUTPUT_NAME kinema)
+target_link_libraries(kinema_cli PRIVATE kinema::kinema kinema_warnings Ceres::ceres CLI11::CLI11)
+# The plotting script, found beside the sources in the build tree; installed copies use the
+# share/ path (or $KINEMA_PLOT_SCRIPT).
+target_compile_definitions(kinema_cli PRIVATE
+  KINEMA_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_pgo.py")
+find_package(OpenMP QUIET COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(kinema_cli PRIVATE OpenMP::OpenMP_CXX)
+  target_compile_definitions(kinema_cli PRIVATE KINEMA_HAVE_OPENMP=1)
+endif()
+install(TARGETS kinema_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES plot_pgo.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kinema)
