@@ -146,6 +146,29 @@ def normalize_shape(num: Optional[int], shape: ShapeLike) -> Tuple[int, ...]:
     return tuple(int(s) for s in shape)
 
 
+def _jacobian_side(jacobians: Any) -> Optional[str]:
+    if jacobians is False or jacobians is None:
+        return None
+    if jacobians is True or jacobians == "right":
+        return "right"
+    if jacobians == "left":
+        return "left"
+    raise ValueError(f"jacobians must be False, True, 'right' or 'left', got {jacobians!r}")
+
+
+def call_kernel(name: str, kernel: Any, operands: Sequence[Tuple[np.ndarray, int]],
+                out_items: Sequence[Tuple[int, ...]]) -> Tuple[np.ndarray, ...]:
+    """Casts operands ``(array, item ndim)`` to one dtype, broadcasts their batch shapes, allocates
+    outputs ``batch + item`` and calls the kernel on (inputs..., outputs...)."""
+    arrays = [a for a, _ in operands]
+    dt = common_dtype(*arrays)
+    ops = [(cast(a, dt), k) for a, k in operands]
+    shape, arrays = broadcast_batches(name, *ops)
+    outs = tuple(np.empty(shape + item, dtype=dt) for item in out_items)
+    kernel(*arrays, *outs)
+    return outs
+
+
 # ---- the base class -------------------------------------------------------------------------------
 class LieGroup:
     """A batch of elements of a matrix Lie group (base class of SO2, SE2, SO3, SE3).
@@ -172,6 +195,10 @@ class LieGroup:
                 "from_matrix_strict",
             ):
                 setattr(cls, "_k_" + op, staticmethod(getattr(_kinema, f"{cls._prefix}_{op}")))
+            for op in ("compose", "between", "minus", "lminus", "plus", "lplus", "inverse", "exp",
+                       "log", "interpolate", "act"):
+                setattr(cls, "_kj_" + op, staticmethod(getattr(_kinema, f"{cls._prefix}_{op}_jac")))
+            cls._k_exp_jacobian = staticmethod(getattr(_kinema, f"{cls._prefix}_exp_jacobian"))
 
     # ---- construction -------------------------------------------------------------------------
     @classmethod
@@ -210,8 +237,10 @@ class LieGroup:
         return cls.exp(tau)
 
     @classmethod
-    def exp(cls: type[G], tau: Any) -> G:
+    def exp(cls: type[G], tau: Any, *, jacobians: Any = False) -> Any:
         """The exponential map Exp: tangent vectors ``(..., DoF)`` to group elements.
+
+        ``jacobians=True`` also returns d Exp(τ)/dτ = Jr(τ) (``"left"``: Jl(τ)).
 
         >>> import numpy as np
         >>> from kinema import SO3
@@ -220,9 +249,73 @@ class LieGroup:
         """
         t = as_float_array(tau, f"{cls.__name__}.exp")
         shape = check_trailing(t, (cls._DoF,), f"{cls.__name__}.exp")
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            out, J = call_kernel("exp", cls._kj_exp, [(t, 1)], [(cls._P,), (cls._DoF, cls._DoF)])
+            X = cls._wrap(out)
+            return X, (J if side == "right" else X.Adjoint() @ J)
         out = np.empty(shape + (cls._P,), dtype=t.dtype)
         cls._k_exp(t, out)
         return cls._wrap(out)
+
+    # ---- closed-form Jacobians of Exp -----------------------------------------------------------
+    @classmethod
+    def _exp_jacobian(cls, tau: Any, which: int, name: str) -> np.ndarray:
+        t = as_float_array(tau, name)
+        shape = check_trailing(t, (cls._DoF,), name)
+        out = np.empty(shape + (cls._DoF, cls._DoF), dtype=t.dtype)
+        cls._k_exp_jacobian(t, out, which)
+        return out
+
+    @classmethod
+    def right_jacobian(cls, tau: Any) -> np.ndarray:
+        """Jr(τ), with Exp(τ + δ) ≈ Exp(τ)·Exp(Jr(τ) δ): shape ``(..., DoF, DoF)``.
+
+        >>> from kinema import SO3
+        >>> SO3.right_jacobian([0, 0, 0])
+        array([[1., 0., 0.],
+               [0., 1., 0.],
+               [0., 0., 1.]])
+        """
+        return cls._exp_jacobian(tau, 0, "right_jacobian")
+
+    @classmethod
+    def right_jacobian_inverse(cls, tau: Any) -> np.ndarray:
+        """Jr⁻¹(τ) in closed form: shape ``(..., DoF, DoF)``.
+
+        >>> import numpy as np
+        >>> from kinema import SO3
+        >>> t = [0.1, 0.2, 0.3]
+        >>> bool(np.allclose(SO3.right_jacobian_inverse(t) @ SO3.right_jacobian(t), np.eye(3)))
+        True
+        """
+        return cls._exp_jacobian(tau, 1, "right_jacobian_inverse")
+
+    @classmethod
+    def left_jacobian(cls, tau: Any) -> np.ndarray:
+        """Jl(τ) = Jr(−τ), with Exp(τ + δ) ≈ Exp(Jl(τ) δ)·Exp(τ).
+
+        >>> import numpy as np
+        >>> from kinema import SO3
+        >>> bool(np.allclose(SO3.left_jacobian([0, 0, 1.0]), SO3.right_jacobian([0, 0, -1.0])))
+        True
+        """
+        return cls._exp_jacobian(tau, 2, "left_jacobian")
+
+    @classmethod
+    def left_jacobian_inverse(cls, tau: Any) -> np.ndarray:
+        """Jl⁻¹(τ) = Jr⁻¹(−τ) in closed form.
+
+        >>> import numpy as np
+        >>> from kinema import SO3
+        >>> t = [0.1, 0.2, 0.3]
+        >>> bool(np.allclose(SO3.left_jacobian_inverse(t) @ SO3.left_jacobian(t), np.eye(3)))
+        True
+        """
+        return cls._exp_jacobian(tau, 3, "left_jacobian_inverse")
+
+    def _inv_adjoint(self) -> np.ndarray:
+        return self.inverse().Adjoint()
 
     @classmethod
     def hat(cls, tau: Any) -> np.ndarray:
@@ -416,8 +509,12 @@ class LieGroup:
         if not isinstance(other, type(self)):
             raise TypeError(f"{name}: expected a {type(self).__name__}, got {type(other).__name__}")
 
-    def compose(self: G, other: G) -> G:
+    def compose(self: G, other: G, *, jacobians: Any = False) -> Any:
         """The composition ``self · other`` (also ``self * other``), broadcasting batch shapes.
+
+        ``jacobians=True`` (or ``"right"``) also returns the Jacobians of the output with respect
+        to a right perturbation of each input (``"left"``: left perturbations), arrays of shape
+        ``(..., DoF, DoF)``.
 
         >>> import numpy as np
         >>> from kinema import SO3
@@ -425,7 +522,37 @@ class LieGroup:
         array([0. , 0. , 0.2])
         """
         self._check_same(other, "compose")
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            return self._group2_jac(other, self._kj_compose, "compose", side)
         return type(self)._wrap(self._binary(other, self._k_compose, (self._P,), "compose"))
+
+    def _group2_jac(self, other: "LieGroup", kernel: Any, name: str, side: str) -> Any:
+        d = (self._DoF, self._DoF)
+        out, Ja, Jb = call_kernel(name, kernel, [(self._p, 1), (other._p, 1)], [(self._P,), d, d])
+        Z = type(self)._wrap(out)
+        if side == "left":
+            AdZ = Z.Adjoint()
+            Ja, Jb = AdZ @ Ja @ self._inv_adjoint(), AdZ @ Jb @ other._inv_adjoint()
+        return Z, Ja, Jb
+
+    def _tangent2_jac(self, other: "LieGroup", kernel: Any, name: str, side: str) -> Any:
+        d = (self._DoF, self._DoF)
+        out, Ja, Jb = call_kernel(name, kernel, [(self._p, 1), (other._p, 1)], [(self._DoF,), d, d])
+        if side == "left":
+            Ja, Jb = Ja @ self._inv_adjoint(), Jb @ other._inv_adjoint()
+        return out, Ja, Jb
+
+    def _plus_jac(self, tau: Any, kernel: Any, name: str, side: str) -> Any:
+        t = as_float_array(tau, name)
+        check_trailing(t, (self._DoF,), name)
+        d = (self._DoF, self._DoF)
+        out, Ja, Jt = call_kernel(name, kernel, [(self._p, 1), (t, 1)], [(self._P,), d, d])
+        Z = type(self)._wrap(out)
+        if side == "left":
+            AdZ = Z.Adjoint()
+            Ja, Jt = AdZ @ Ja @ self._inv_adjoint(), AdZ @ Jt
+        return Z, Ja, Jt
 
     def __mul__(self: G, other: Any) -> G:
         if type(other) is type(self):
@@ -439,13 +566,18 @@ class LieGroup:
             return type(self)._wrap(self._binary(other, self._k_compose, (self._P,), "compose"))
         return NotImplemented
 
-    def inverse(self: G) -> G:
-        """The inverse element(s).
+    def inverse(self: G, *, jacobians: Any = False) -> Any:
+        """The inverse element(s) (``jacobians=True``: also d X⁻¹/dX = −Ad(X)).
 
         >>> from kinema import SO3
         >>> r = SO3.exp([0.1, 0.2, 0.3]); bool((r * r.inverse()).magnitude() < 1e-15)
         True
         """
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            out, J = call_kernel("inverse", self._kj_inverse, [(self._p, 1)], [(self._P,), (self._DoF, self._DoF)])
+            Z = type(self)._wrap(out)
+            return Z, (J if side == "right" else Z.Adjoint() @ J @ self._inv_adjoint())
         out = np.empty_like(self._p)
         self._k_inverse(self._p, out)
         return type(self)._wrap(out)
@@ -454,8 +586,12 @@ class LieGroup:
         """The inverse element(s) (SciPy's name for :meth:`inverse`)."""
         return self.inverse()
 
-    def between(self: G, other: G) -> G:
+    def between(self: G, other: G, *, jacobians: Any = False) -> Any:
         """``self⁻¹ · other``: ``other`` expressed in the frame of ``self`` (T_ij = T_i⁻¹ T_j).
+
+        ``jacobians=True`` (or ``"right"``) also returns the Jacobians of the output with respect
+        to a right perturbation of each input (``"left"``: left perturbations), arrays of shape
+        ``(..., DoF, DoF)``.
 
         >>> from kinema import SO3
         >>> a, b = SO3.exp([0, 0, 0.1]), SO3.exp([0, 0, 0.3])
@@ -463,12 +599,17 @@ class LieGroup:
         array([0. , 0. , 0.2])
         """
         self._check_same(other, "between")
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            return self._group2_jac(other, self._kj_between, "between", side)
         return type(self)._wrap(self._binary(other, self._k_between, (self._P,), "between"))
 
-    def act(self, points: Any, inverse: bool = False) -> np.ndarray:
+    def act(self, points: Any, inverse: bool = False, *, jacobians: Any = False) -> Any:
         """Acts on points ``(..., Dim)`` (``X p``, or ``X⁻¹ p`` with ``inverse=True``).
 
-        Batch shapes of elements and points broadcast.
+        Batch shapes of elements and points broadcast. ``jacobians=True`` (not with
+        ``inverse``) also returns J_X ``(..., Dim, DoF)`` (right perturbation of X; ``"left"``:
+        left) and J_p ``(..., Dim, Dim)``.
 
         >>> import numpy as np
         >>> from kinema import SO3
@@ -478,6 +619,17 @@ class LieGroup:
         """
         v = as_float_array(points, "act")
         a = self._p
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            if inverse:
+                raise ValueError("act: jacobians are available for inverse=False (use X.inverse().act)")
+            if v.ndim == 0 or v.shape[-1] != self._Dim:
+                raise ValueError(f"act: expected points of shape (..., {self._Dim}), got {v.shape}")
+            out, Ja, Jp = call_kernel("act", self._kj_act, [(a, 1), (v, 1)],
+                                      [(self._Dim,), (self._Dim, self._DoF), (self._Dim, self._Dim)])
+            if side == "left":
+                Ja = Ja @ self._inv_adjoint()
+            return out, Ja, Jp
         if a.ndim == 1 and v.ndim == 1 and v.shape[0] == self._Dim and v.dtype is a.dtype:
             out = np.empty_like(v)  # fast path: one element, one point
             self._k_act(a, v, out, inverse)
@@ -510,13 +662,19 @@ class LieGroup:
         return self.act(vectors, inverse)
 
     # ---- Lie algebra and manifold -------------------------------------------------------------
-    def log(self) -> np.ndarray:
+    def log(self, *, jacobians: Any = False) -> Any:
         """The logarithmic map Log: tangent vectors ``(..., DoF)`` (rotation angle in [0, π]).
+
+        ``jacobians=True`` also returns d Log(X)/dX = Jr⁻¹(Log X) (``"left"``: Jl⁻¹).
 
         >>> from kinema import SO3
         >>> SO3.exp([0.1, 0.2, 0.3]).log().round(12)
         array([0.1, 0.2, 0.3])
         """
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            out, J = call_kernel("log", self._kj_log, [(self._p, 1)], [(self._DoF,), (self._DoF, self._DoF)])
+            return out, (J if side == "right" else J @ self._inv_adjoint())
         out = np.empty(self._p.shape[:-1] + (self._DoF,), dtype=self._p.dtype)
         self._k_log(self._p, out)
         return out
@@ -543,35 +701,52 @@ class LieGroup:
         kernel(a, t, out)
         return out
 
-    def plus(self: G, tau: Any) -> G:
+    def plus(self: G, tau: Any, *, jacobians: Any = False) -> Any:
         """Right (local) perturbation ``X ⊕ τ = X · Exp(τ)``.
+
+        ``jacobians=True`` (or ``"right"``) also returns the Jacobians of the output with respect
+        to a right perturbation of each input (``"left"``: left perturbations), arrays of shape
+        ``(..., DoF, DoF)``.
 
         >>> from kinema import SO3
         >>> SO3.identity().plus([0, 0, 0.5]).log().round(12)
         array([0. , 0. , 0.5])
         """
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            return self._plus_jac(tau, self._kj_plus, "plus", side)
         return type(self)._wrap(self._with_tangent(tau, self._k_plus, "plus"))
 
-    def lplus(self: G, tau: Any) -> G:
+    def lplus(self: G, tau: Any, *, jacobians: Any = False) -> Any:
         """Left (global) perturbation ``Exp(τ) · X``.
 
         >>> from kinema import SO3
         >>> SO3.identity().lplus([0, 0, 0.5]).log().round(12)
         array([0. , 0. , 0.5])
         """
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            return self._plus_jac(tau, self._kj_lplus, "lplus", side)
         return type(self)._wrap(self._with_tangent(tau, self._k_lplus, "lplus"))
 
-    def minus(self, other: "LieGroup") -> np.ndarray:
+    def minus(self, other: "LieGroup", *, jacobians: Any = False) -> Any:
         """Right minus ``self ⊖ other = Log(other⁻¹ · self)``: shape ``(..., DoF)``.
+
+        ``jacobians=True`` (or ``"right"``) also returns the Jacobians of the output with respect
+        to a right perturbation of each input (``"left"``: left perturbations), arrays of shape
+        ``(..., DoF, DoF)``.
 
         >>> from kinema import SO3
         >>> SO3.exp([0, 0, 0.3]).minus(SO3.exp([0, 0, 0.1])).round(12)
         array([0. , 0. , 0.2])
         """
         self._check_same(other, "minus")
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            return self._tangent2_jac(other, self._kj_minus, "minus", side)
         return self._binary(other, self._k_minus, (self._DoF,), "minus")
 
-    def lminus(self, other: "LieGroup") -> np.ndarray:
+    def lminus(self, other: "LieGroup", *, jacobians: Any = False) -> Any:
         """Left minus ``Log(self · other⁻¹)``: shape ``(..., DoF)``.
 
         >>> from kinema import SO3
@@ -579,12 +754,16 @@ class LieGroup:
         array([0. , 0. , 0.2])
         """
         self._check_same(other, "lminus")
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            return self._tangent2_jac(other, self._kj_lminus, "lminus", side)
         return self._binary(other, self._k_lminus, (self._DoF,), "lminus")
 
-    def interpolate(self: G, other: G, t: Any) -> G:
+    def interpolate(self: G, other: G, t: Any, *, jacobians: Any = False) -> Any:
         """Geodesic interpolation ``X · Exp(t · Log(X⁻¹ · Y))`` (t outside [0, 1] extrapolates).
 
-        ``t`` broadcasts against the batch shapes.
+        ``t`` broadcasts against the batch shapes. ``jacobians=True`` also returns J_self, J_other
+        ``(..., DoF, DoF)`` and J_t ``(..., DoF)``.
 
         >>> from kinema import SO3
         >>> a, b = SO3.identity(), SO3.exp([0, 0, 1.0])
@@ -597,6 +776,17 @@ class LieGroup:
         tt = as_float_array(t, "interpolate")
         dt = common_dtype(a, b, tt)
         a, b, tt = cast(a, dt), cast(b, dt), cast(tt, dt)
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            d = (self._DoF, self._DoF)
+            out, Ja, Jb, Jt = call_kernel("interpolate", self._kj_interpolate, [(a, 1), (b, 1), (tt, 0)],
+                                          [(self._P,), d, d, (self._DoF,)])
+            Z = type(self)._wrap(out)
+            if side == "left":
+                AdZ = Z.Adjoint()
+                Ja, Jb = AdZ @ Ja @ self._inv_adjoint(), AdZ @ Jb @ other._inv_adjoint()
+                Jt = np.einsum("...ij,...j->...i", AdZ, Jt)
+            return Z, Ja, Jb, Jt
         shape, (a, b, tt) = broadcast_batches("interpolate", (a, 1), (b, 1), (tt, 0))
         out = np.empty(shape + (self._P,), dtype=dt)
         self._k_interpolate(a, b, tt, out)

@@ -135,6 +135,24 @@ void run(const Dst<S>& out, const F& f, const Ins&... ins) {
   }
 }
 
+// Runs f(i) for i in [0, n); f must not throw. For kernels with several outputs.
+template <class F>
+void run_indexed(std::size_t n, const F& f) {
+  auto body = [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) f(i);
+  };
+  if (n >= kReleaseGilFrom) {
+    nb::gil_scoped_release release;
+    parallel_for(n, body);
+  } else {
+    body(0, n);
+  }
+}
+template <class S>
+void check_outputs(std::size_t n, std::initializer_list<const Dst<S>*> outs) {
+  for (const Dst<S>* d : outs) require(d->n == n, "kinema._kinema: output batches differ");
+}
+
 using CheckResult = std::pair<std::int64_t, std::string>;
 
 // Like run, but f may throw std::exception: returns the first failing index and its message.
@@ -289,6 +307,159 @@ struct GroupOps {
   }
 };
 
+// ---- Jacobians (right perturbations; the left ones follow in Python by the adjoint) ---------
+template <class G>
+struct GroupJacobians {
+  using I = GroupInfo<G>;
+  using S = typename I::S;
+  static constexpr int P = I::P, DoF = I::DoF, Dim = I::Dim;
+  using Jac = typename G::Jacobian;
+  using JacOut = MatrixOut<S, DoF, DoF>;
+  static constexpr std::size_t JJ = std::size_t(DoF) * DoF;
+
+  // Jr(τ), Jr⁻¹(τ), Jl(τ), Jl⁻¹(τ): which = 0, 1, 2, 3.
+  static void exp_jacobian(In<S> tau, Out<S> out, int which) {
+    run(dst(out, JJ),
+        [which](S* o, const S* t) {
+          const typename G::Tangent v = I::tangent(t);
+          switch (which) {
+            case 0: JacOut{o} = G::right_jacobian(v); break;
+            case 1: JacOut{o} = G::right_jacobian_inverse(v); break;
+            case 2: JacOut{o} = G::left_jacobian(v); break;
+            default: JacOut{o} = G::left_jacobian_inverse(v); break;
+          }
+        },
+        src(tau, DoF));
+  }
+  // Two group inputs, group output: compose, between.
+  template <class Op>
+  static void group2(In<S> a, In<S> b, Out<S> out, Out<S> ja, Out<S> jb, const Op& op) {
+    const Src<S> A = src(a, P), B = src(b, P);
+    const Dst<S> O = dst(out, P), JA = dst(ja, JJ), JB = dst(jb, JJ);
+    check_count(A, O.n), check_count(B, O.n), check_outputs<S>(O.n, {&JA, &JB});
+    run_indexed(O.n, [&](std::size_t i) {
+      Jac J1, J2;
+      I::store(op(I::load(A.at(i)), I::load(B.at(i)), &J1, &J2), O.at(i));
+      JacOut{JA.at(i)} = J1, JacOut{JB.at(i)} = J2;
+    });
+  }
+  static void compose(In<S> a, In<S> b, Out<S> out, Out<S> ja, Out<S> jb) {
+    group2(a, b, out, ja, jb, [](const G& x, const G& y, Jac* j1, Jac* j2) { return x.compose(y, j1, j2); });
+  }
+  static void between(In<S> a, In<S> b, Out<S> out, Out<S> ja, Out<S> jb) {
+    group2(a, b, out, ja, jb, [](const G& x, const G& y, Jac* j1, Jac* j2) { return x.between(y, j1, j2); });
+  }
+  // Two group inputs, tangent output: minus, lminus.
+  template <class Op>
+  static void tangent2(In<S> a, In<S> b, Out<S> out, Out<S> ja, Out<S> jb, const Op& op) {
+    const Src<S> A = src(a, P), B = src(b, P);
+    const Dst<S> O = dst(out, DoF), JA = dst(ja, JJ), JB = dst(jb, JJ);
+    check_count(A, O.n), check_count(B, O.n), check_outputs<S>(O.n, {&JA, &JB});
+    run_indexed(O.n, [&](std::size_t i) {
+      Jac J1, J2;
+      VectorOut<S, DoF>{O.at(i)} = op(I::load(A.at(i)), I::load(B.at(i)), &J1, &J2);
+      JacOut{JA.at(i)} = J1, JacOut{JB.at(i)} = J2;
+    });
+  }
+  static void minus(In<S> a, In<S> b, Out<S> out, Out<S> ja, Out<S> jb) {
+    tangent2(a, b, out, ja, jb, [](const G& x, const G& y, Jac* j1, Jac* j2) { return x.minus(y, j1, j2); });
+  }
+  static void lminus(In<S> a, In<S> b, Out<S> out, Out<S> ja, Out<S> jb) {
+    tangent2(a, b, out, ja, jb, [](const G& x, const G& y, Jac* j1, Jac* j2) { return x.lminus(y, j1, j2); });
+  }
+  // Group and tangent inputs, group output: plus, lplus.
+  template <class Op>
+  static void plus2(In<S> a, In<S> tau, Out<S> out, Out<S> ja, Out<S> jt, const Op& op) {
+    const Src<S> A = src(a, P), T = src(tau, DoF);
+    const Dst<S> O = dst(out, P), JA = dst(ja, JJ), JT = dst(jt, JJ);
+    check_count(A, O.n), check_count(T, O.n), check_outputs<S>(O.n, {&JA, &JT});
+    run_indexed(O.n, [&](std::size_t i) {
+      Jac J1, J2;
+      I::store(op(I::load(A.at(i)), I::tangent(T.at(i)), &J1, &J2), O.at(i));
+      JacOut{JA.at(i)} = J1, JacOut{JT.at(i)} = J2;
+    });
+  }
+  static void plus(In<S> a, In<S> tau, Out<S> out, Out<S> ja, Out<S> jt) {
+    plus2(a, tau, out, ja, jt, [](const G& x, const typename G::Tangent& t, Jac* j1, Jac* j2) { return x.plus(t, j1, j2); });
+  }
+  static void lplus(In<S> a, In<S> tau, Out<S> out, Out<S> ja, Out<S> jt) {
+    plus2(a, tau, out, ja, jt, [](const G& x, const typename G::Tangent& t, Jac* j1, Jac* j2) { return x.lplus(t, j1, j2); });
+  }
+  static void inverse(In<S> a, Out<S> out, Out<S> ja) {
+    const Src<S> A = src(a, P);
+    const Dst<S> O = dst(out, P), JA = dst(ja, JJ);
+    check_count(A, O.n), check_outputs<S>(O.n, {&JA});
+    run_indexed(O.n, [&](std::size_t i) {
+      Jac J;
+      I::store(I::load(A.at(i)).inverse(&J), O.at(i));
+      JacOut{JA.at(i)} = J;
+    });
+  }
+  static void exp(In<S> tau, Out<S> out, Out<S> jt) {
+    const Src<S> T = src(tau, DoF);
+    const Dst<S> O = dst(out, P), JT = dst(jt, JJ);
+    check_count(T, O.n), check_outputs<S>(O.n, {&JT});
+    run_indexed(O.n, [&](std::size_t i) {
+      Jac J;
+      I::store(G::exp(I::tangent(T.at(i)), &J), O.at(i));
+      JacOut{JT.at(i)} = J;
+    });
+  }
+  static void log(In<S> a, Out<S> out, Out<S> ja) {
+    const Src<S> A = src(a, P);
+    const Dst<S> O = dst(out, DoF), JA = dst(ja, JJ);
+    check_count(A, O.n), check_outputs<S>(O.n, {&JA});
+    run_indexed(O.n, [&](std::size_t i) {
+      Jac J;
+      VectorOut<S, DoF>{O.at(i)} = I::load(A.at(i)).log(&J);
+      JacOut{JA.at(i)} = J;
+    });
+  }
+  static void interpolate(In<S> a, In<S> b, In<S> t, Out<S> out, Out<S> ja, Out<S> jb, Out<S> jt) {
+    const Src<S> A = src(a, P), B = src(b, P), T = src(t, 1);
+    const Dst<S> O = dst(out, P), JA = dst(ja, JJ), JB = dst(jb, JJ), JT = dst(jt, DoF);
+    check_count(A, O.n), check_count(B, O.n), check_count(T, O.n), check_outputs<S>(O.n, {&JA, &JB, &JT});
+    run_indexed(O.n, [&](std::size_t i) {
+      Jac J1, J2;
+      typename G::Tangent J3;
+      I::store(I::load(A.at(i)).interpolate(I::load(B.at(i)), *T.at(i), &J1, &J2, &J3), O.at(i));
+      JacOut{JA.at(i)} = J1, JacOut{JB.at(i)} = J2;
+      VectorOut<S, DoF>{JT.at(i)} = J3;
+    });
+  }
+  // X·p with J_X (Dim×DoF) and J_p (Dim×Dim).
+  static void act(In<S> a, In<S> pts, Out<S> out, Out<S> ja, Out<S> jp) {
+    const Src<S> A = src(a, P), Pt = src(pts, Dim);
+    const Dst<S> O = dst(out, Dim), JA = dst(ja, std::size_t(Dim) * DoF), JP = dst(jp, std::size_t(Dim) * Dim);
+    check_count(A, O.n), check_count(Pt, O.n), check_outputs<S>(O.n, {&JA, &JP});
+    run_indexed(O.n, [&](std::size_t i) {
+      Eigen::Matrix<S, Dim, DoF> J1;
+      Eigen::Matrix<S, Dim, Dim> J2;
+      VectorOut<S, Dim>{O.at(i)} = I::load(A.at(i)).act(typename G::Point(VectorView<S, Dim>(Pt.at(i))), &J1, &J2);
+      MatrixOut<S, Dim, DoF>{JA.at(i)} = J1;
+      MatrixOut<S, Dim, Dim>{JP.at(i)} = J2;
+    });
+  }
+};
+
+template <class G>
+void bind_jacobians_scalar(nb::module_& m, const std::string& prefix) {
+  using J = GroupJacobians<G>;
+  auto name = [&](const char* op) { return prefix + "_" + op + "_jac"; };
+  m.def((prefix + "_exp_jacobian").c_str(), &J::exp_jacobian, "tau"_a, "out"_a, "which"_a);
+  m.def(name("compose").c_str(), &J::compose, "a"_a, "b"_a, "out"_a, "ja"_a, "jb"_a);
+  m.def(name("between").c_str(), &J::between, "a"_a, "b"_a, "out"_a, "ja"_a, "jb"_a);
+  m.def(name("minus").c_str(), &J::minus, "a"_a, "b"_a, "out"_a, "ja"_a, "jb"_a);
+  m.def(name("lminus").c_str(), &J::lminus, "a"_a, "b"_a, "out"_a, "ja"_a, "jb"_a);
+  m.def(name("plus").c_str(), &J::plus, "a"_a, "tau"_a, "out"_a, "ja"_a, "jt"_a);
+  m.def(name("lplus").c_str(), &J::lplus, "a"_a, "tau"_a, "out"_a, "ja"_a, "jt"_a);
+  m.def(name("inverse").c_str(), &J::inverse, "a"_a, "out"_a, "ja"_a);
+  m.def(name("exp").c_str(), &J::exp, "tau"_a, "out"_a, "jt"_a);
+  m.def(name("log").c_str(), &J::log, "a"_a, "out"_a, "ja"_a);
+  m.def(name("interpolate").c_str(), &J::interpolate, "a"_a, "b"_a, "t"_a, "out"_a, "ja"_a, "jb"_a, "jt"_a);
+  m.def(name("act").c_str(), &J::act, "a"_a, "points"_a, "out"_a, "ja"_a, "jp"_a);
+}
+
 template <class G>
 void bind_group_scalar(nb::module_& m, const std::string& prefix) {
   using O = GroupOps<G>;
@@ -317,6 +488,8 @@ template <template <class> class Group>
 void bind_group(nb::module_& m, const char* prefix) {
   bind_group_scalar<Group<double>>(m, prefix);
   bind_group_scalar<Group<float>>(m, prefix);
+  bind_jacobians_scalar<Group<double>>(m, prefix);
+  bind_jacobians_scalar<Group<float>>(m, prefix);
 }
 
 // ---- SO(3): the SciPy-compatible conversions ---------------------------------------------------

@@ -1,0 +1,103 @@
+"""Every Jacobian of the Python API against central differences, for every group, with right
+(default) and left perturbations, on batches."""
+
+import numpy as np
+import pytest
+
+from kinema import SE2, SE3, SO2, SO3
+
+GROUPS = [SO2, SE2, SO3, SE3]
+H = 1e-6
+
+
+def perturb(X, d, side):
+    return X.plus(d) if side == "right" else X.lplus(d)
+
+
+def diff(Z1, Z0, side):
+    if isinstance(Z0, np.ndarray):
+        return Z1 - Z0
+    return Z1.minus(Z0) if side == "right" else Z1.lminus(Z0)
+
+
+def numeric(f, x, k, side, kind):
+    """d f / d x by central differences; kind 'group' or 'vector' for the input x."""
+    cols = []
+    for i in range(k):
+        d = np.zeros(x.shape + (k,)) if kind == "group" else np.zeros_like(x)
+        d[..., i] = H
+        if kind == "group":
+            fp, fm = f(perturb(x, d, side)), f(perturb(x, -d, side))
+        else:
+            fp, fm = f(x + d), f(x - d)
+        f0 = f(x)
+        cols.append((diff(fp, f0, side) - diff(fm, f0, side)) / (2 * H))
+    return np.stack(cols, axis=-1)
+
+
+@pytest.fixture(params=GROUPS, ids=lambda g: g.__name__)
+def G(request):
+    return request.param
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_operation_jacobians(G, side, rng):
+    X, Y = G.random(4, rng=rng), G.random(4, rng=rng)
+    tau = rng.normal(size=(4, G._DoF)) * 0.7
+    n = G._DoF
+    tol = 1e-6
+
+    Z, Ja, Jb = X.compose(Y, jacobians=side)
+    np.testing.assert_allclose(Ja, numeric(lambda x: x * Y, X, n, side, "group"), atol=tol)
+    np.testing.assert_allclose(Jb, numeric(lambda y: X * y, Y, n, side, "group"), atol=tol)
+
+    Z, Ja, Jb = X.between(Y, jacobians=side)
+    np.testing.assert_allclose(Ja, numeric(lambda x: x.between(Y), X, n, side, "group"), atol=tol)
+    np.testing.assert_allclose(Jb, numeric(lambda y: X.between(y), Y, n, side, "group"), atol=tol)
+
+    Z, J = X.inverse(jacobians=side)
+    np.testing.assert_allclose(J, numeric(lambda x: x.inverse(), X, n, side, "group"), atol=tol)
+
+    Z, J = G.exp(tau, jacobians=side)
+    np.testing.assert_allclose(J, numeric(lambda t: G.exp(t), tau, n, side, "vector"), atol=tol)
+
+    v, J = X.log(jacobians=side)
+    np.testing.assert_allclose(J, numeric(lambda x: x.log(), X, n, side, "group"), atol=tol)
+
+    for op in ("plus", "lplus"):
+        Z, Ja, Jt = getattr(X, op)(tau, jacobians=side)
+        np.testing.assert_allclose(Ja, numeric(lambda x: getattr(x, op)(tau), X, n, side, "group"), atol=tol)
+        np.testing.assert_allclose(Jt, numeric(lambda t: getattr(X, op)(t), tau, n, side, "vector"), atol=tol)
+
+    for op in ("minus", "lminus"):
+        v, Ja, Jb = getattr(X, op)(Y, jacobians=side)
+        np.testing.assert_allclose(Ja, numeric(lambda x: getattr(x, op)(Y), X, n, side, "group"), atol=tol)
+        np.testing.assert_allclose(Jb, numeric(lambda y: getattr(X, op)(y), Y, n, side, "group"), atol=tol)
+
+    t = np.array([0.3, -0.2, 0.5, 1.4])
+    Z, Ja, Jb, Jt = X.interpolate(Y, t, jacobians=side)
+    np.testing.assert_allclose(Ja, numeric(lambda x: x.interpolate(Y, t), X, n, side, "group"), atol=tol)
+    np.testing.assert_allclose(Jb, numeric(lambda y: X.interpolate(y, t), Y, n, side, "group"), atol=tol)
+    num_t = numeric(lambda s: X.interpolate(Y, s[..., 0]), t[:, None], 1, side, "vector")[..., 0]
+    np.testing.assert_allclose(Jt, num_t, atol=tol)
+
+    p = rng.normal(size=(4, G._Dim))
+    q, Jx, Jp = X.act(p, jacobians=side)
+    np.testing.assert_allclose(Jx, numeric(lambda x: x.act(p), X, n, side, "group"), atol=tol)
+    np.testing.assert_allclose(Jp, numeric(lambda pp: X.act(pp), p, G._Dim, side, "vector"), atol=tol)
+    np.testing.assert_allclose(q, X.act(p))
+
+
+def test_exp_jacobians_closed_forms(G, rng):
+    tau = rng.normal(size=(6, G._DoF)) * np.array([1e-9, 1e-5, 0.1, 1.0, 2.0, 3.0])[:, None]
+    Jr, Jri = G.right_jacobian(tau), G.right_jacobian_inverse(tau)
+    Jl, Jli = G.left_jacobian(tau), G.left_jacobian_inverse(tau)
+    eye = np.broadcast_to(np.eye(G._DoF), Jr.shape)
+    # (the inverse is ill-conditioned for angles near 2π: allow for the condition number)
+    np.testing.assert_allclose(Jr @ Jri, eye, atol=1e-10)
+    np.testing.assert_allclose(Jl @ Jli, eye, atol=1e-10)
+    np.testing.assert_allclose(Jl, G.right_jacobian(-tau), atol=1e-15)
+    # Jl = Ad(Exp τ) Jr
+    np.testing.assert_allclose(Jl, G.exp(tau).Adjoint() @ Jr, atol=1e-10)
+    np.testing.assert_allclose(G.exp(tau, jacobians=True)[1], Jr, atol=0)
+    assert G.right_jacobian(np.float32(tau)).dtype == np.float32
