@@ -29,10 +29,6 @@ configure: deps $(BUILD)/build.ninja
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-demo: configure
-	cmake --build $(BUILD) -j $(JOBS) --target kinema_demo_rotations
-	./$(BUILD)/examples/kinema_demo_rotations
-
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	@$(MAKE) --no-print-directory test-python
@@ -78,6 +74,18 @@ $(NOEIGEN_DIR)/ok: $(PY_PACKAGING)
 
 test-python: $(VENV)/.kinema-installed $(NOEIGEN_DIR)/ok
 	$(VPY) -m pytest -q tests/python
+
+# ---- `make demo`: the pose-graph optimiser on its embedded synthetic sphere --------------------
+# Builds the `kinema` program, creates or reuses .venv with matplotlib for the plot, and runs
+# `kinema pgo` (no file: the synthetic sphere, fixed seed), writing the before/after plot.
+APT_PKGS  += libcli11-dev
+DEMO_PLOT ?= $(BUILD)/pgo_demo.png
+
+demo: configure
+	cmake --build $(BUILD) -j $(JOBS) --target kinema_cli
+	@[ -x $(VPY) ] || $(PYTHON) -m venv $(VENV)
+	@$(VPY) -c "import matplotlib" 2>/dev/null || $(VPY) -m pip install -q matplotlib
+	KINEMA_PYTHON=$(VPY) ./$(BUILD)/apps/kinema/kinema pgo --plot $(DEMO_PLOT)
 
 clean:
 	rm -rf $(BUILD) build-py
