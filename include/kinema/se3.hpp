@@ -141,28 +141,43 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
   // with C = (θ − sin θ)/θ³, E = (θ² + 2 cos θ − 2)/(2θ⁴), F = (2θ − 3 sin θ + θ cos θ)/(2θ⁵), each
   // evaluated with its long series below θ = 1 (core/series.hpp), where the closed forms cancel.
   static Matrix3 q_block(const Vector3& rho, const Vector3& theta) {
-    const series::Angle<Scalar> a(theta.squaredNorm());
-    const Matrix3 W = kinema::hat(theta), P = kinema::hat(rho);
-    const Matrix3 WP = W * P, PW = P * W, WPW = WP * W;
-    const Matrix3 WWP = W * WP, PWW = PW * W;
-    return Scalar(0.5) * P + series::sine_defect(a) * (WP + PW + WPW) +
-           series::cosine_defect(a) * (WWP + PWW - Scalar(3) * WPW) + series::q_block_coeff(a) * (WPW * W + W * WPW);
+    return q_block(rho, theta, series::Angle<Scalar>(theta.squaredNorm()));
+  }
+  static Matrix3 q_block(const Vector3& rho, const Vector3& theta, const series::Angle<Scalar>& a) {
+    // Products of skew matrices reduce to outer products (a×b× = b aᵀ − (a·b) I); with
+    // d = θ·ρ and u = θ×ρ:  θ×ρ× + ρ×θ× + θ×ρ×θ× = ρθᵀ + θρᵀ − 2d I − d θ×,
+    // θ×²ρ× + ρ×θ×² − 3θ×ρ×θ× = hat(θ × u) + d θ×,  θ×ρ×θ×² + θ×²ρ×θ× = −2d (θθᵀ − θ² I).
+    const Scalar d = theta.dot(rho);
+    const Vector3 u = theta.cross(rho);
+    const Matrix3 W = kinema::hat(theta), I = Matrix3::Identity();
+    const Matrix3 sym = rho * theta.transpose() + theta * rho.transpose();
+    return Scalar(0.5) * kinema::hat(rho) + series::sine_defect(a) * (sym - Scalar(2) * d * I - d * W) +
+           series::cosine_defect(a) * (kinema::hat(Vector3(theta.cross(u))) + d * W) -
+           Scalar(2) * d * series::q_block_coeff(a) * (theta * theta.transpose() - a.theta_sq * I);
   }
   // Jr(ρ, θ) = [Jr(θ)  Q(−ρ, −θ); 0  Jr(θ)] and its inverse
   // [Jr⁻¹(θ)  −Jr⁻¹(θ) Q(−ρ, −θ) Jr⁻¹(θ); 0  Jr⁻¹(θ)] (Barfoot 2017 eqs. 7.85-7.87 with
   // Jr(τ) = Jl(−τ); Solà et al. 2018, App. D).
   static Jacobian right_jacobian(const Tangent& tau) {
-    const Vector3 rho = tau.template head<3>(), theta = tau.template tail<3>();
-    const Matrix3 Jr = Rotation::right_jacobian(theta);
-    Jacobian J;
-    J << Jr, q_block(-rho, -theta), Matrix3::Zero(), Jr;
-    return J;
+    return right_jacobian(tau, series::Angle<Scalar>(tau.template tail<3>().squaredNorm()));
   }
   static Jacobian right_jacobian_inverse(const Tangent& tau) {
+    return right_jacobian_inverse(tau, series::Angle<Scalar>(tau.template tail<3>().squaredNorm()));
+  }
+  // The same from precomputed angle data of θ (the coefficients are even in θ, so the data of θ
+  // serve Q(−ρ, −θ) too).
+  static Jacobian right_jacobian(const Tangent& tau, const series::Angle<Scalar>& a) {
     const Vector3 rho = tau.template head<3>(), theta = tau.template tail<3>();
-    const Matrix3 Ji = Rotation::right_jacobian_inverse(theta);
+    const Matrix3 Jr = Rotation::right_jacobian(theta, a);
     Jacobian J;
-    J << Ji, -Ji * q_block(-rho, -theta) * Ji, Matrix3::Zero(), Ji;
+    J << Jr, q_block(-rho, -theta, a), Matrix3::Zero(), Jr;
+    return J;
+  }
+  static Jacobian right_jacobian_inverse(const Tangent& tau, const series::Angle<Scalar>& a) {
+    const Vector3 rho = tau.template head<3>(), theta = tau.template tail<3>();
+    const Matrix3 Ji = Rotation::right_jacobian_inverse(theta, a);
+    Jacobian J;
+    J << Ji, -Ji * q_block(-rho, -theta, a) * Ji, Matrix3::Zero(), Ji;
     return J;
   }
 
@@ -170,21 +185,26 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
   // Exp(ρ, θ) = (Exp(θ), V ρ), V = I + B θ× + C θ×² with B = (1 − cos θ)/θ², C = (θ − sin θ)/θ³
   // (the lecture's closed form; Barfoot 2017 eq. 7.86; Solà et al. 2018 eqs. 172, 174).
   static SE3 exp(const Tangent& tau) {
-    const Vector3 rho = tau.template head<3>(), theta = tau.template tail<3>();
-    const series::Angle<Scalar> a(theta.squaredNorm());
-    const Vector3 w = theta.cross(rho);
-    const Vector3 t = rho + series::versine_coeff(a) * w + series::sine_defect(a) * theta.cross(w);
-    return SE3(Rotation::exp(theta), t);
+    const Vector3 theta = tau.template tail<3>();
+    return exp_from_angle(tau, series::Angle<Scalar>(theta.squaredNorm()));
+  }
+  // Exp with J = Jr(τ), sharing the angle data (one sincos) between them.
+  static SE3 exp(const Tangent& tau, Jacobian* J) {
+    const series::Angle<Scalar> a(tau.template tail<3>().squaredNorm());
+    if (J) *J = right_jacobian(tau, a);
+    return exp_from_angle(tau, a);
   }
   // Log(T) = (V⁻¹ t, Log(R)), V⁻¹ = I − ½ θ× + D θ×² with D = (1 − (θ/2) cot(θ/2))/θ²
-  // (Barfoot 2017 eq. 7.85 in closed form; D is regular on [0, π]).
+  // (Barfoot 2017 eq. 7.85 in closed form; D is regular on [0, π]). The cotangent comes from
+  // the quaternion, so no trigonometric function is evaluated beyond the rotation's atan2.
   Tangent log() const {
-    const Vector3 theta = R_.log();
-    const series::Angle<Scalar> a(theta.squaredNorm());
-    const Vector3 w = theta.cross(t_);
-    Tangent tau;
-    tau.template head<3>() = t_ - Scalar(0.5) * w + series::cot_defect(a) * theta.cross(w);
-    tau.template tail<3>() = theta;
+    const auto r = R_.log_with_angle();
+    return log_from_angle(r.tau, r.angle);
+  }
+  Tangent log(Jacobian* J) const {
+    const auto r = R_.log_with_angle();
+    const Tangent tau = log_from_angle(r.tau, r.angle);
+    if (J) *J = right_jacobian_inverse(tau, r.angle);
     return tau;
   }
 
@@ -217,6 +237,22 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
 
   // Storage (tx, ty, tz, qx, qy, qz, qw).
   Storage storage() const { return parameters(); }
+
+  // Building blocks of exp and log that take the angle data of θ computed by the caller:
+  // t = V ρ = ρ + B θ×ρ + C θ×(θ×ρ), and ρ = V⁻¹ t = t − ½ θ×t + D θ×(θ×t).
+  static SE3 exp_from_angle(const Tangent& tau, const series::Angle<Scalar>& a) {
+    const Vector3 rho = tau.template head<3>(), theta = tau.template tail<3>();
+    const Vector3 w = theta.cross(rho);
+    const Vector3 t = rho + series::versine_coeff(a) * w + series::sine_defect(a) * theta.cross(w);
+    return SE3(Rotation::exp_from_angle(theta, a), t);
+  }
+  Tangent log_from_angle(const Vector3& theta, const series::Angle<Scalar>& a) const {
+    const Vector3 w = theta.cross(t_);
+    Tangent tau;
+    tau.template head<3>() = t_ - Scalar(0.5) * w + series::cot_defect(a) * theta.cross(w);
+    tau.template tail<3>() = theta;
+    return tau;
+  }
   static SE3 from_storage_unchecked(const Storage& s) {
     return SE3(Rotation::from_storage_unchecked(s.template tail<4>()), s.template head<3>());
   }

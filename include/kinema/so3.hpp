@@ -207,15 +207,20 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
   // Barfoot 2017, §7.1.5), with B = (1 − cos θ)/θ², C = (θ − sin θ)/θ³,
   // D = (1 − (θ/2) cot(θ/2))/θ², each with its series (core/series.hpp). Jr⁻¹ is regular on
   // [0, 2π): the half-angle cotangent keeps it exact near π.
-  static Jacobian right_jacobian(const Tangent& theta) {
-    const series::Angle<Scalar> a(theta.squaredNorm());
-    const Matrix3 W = kinema::hat(theta);
-    return Matrix3::Identity() - series::versine_coeff(a) * W + series::sine_defect(a) * (W * W);
-  }
+  static Jacobian right_jacobian(const Tangent& theta) { return right_jacobian(theta, series::Angle<Scalar>(theta.squaredNorm())); }
   static Jacobian right_jacobian_inverse(const Tangent& theta) {
-    const series::Angle<Scalar> a(theta.squaredNorm());
+    return right_jacobian_inverse(theta, series::Angle<Scalar>(theta.squaredNorm()));
+  }
+  // The same from precomputed angle data of θ; θ×² = θθᵀ − θ² I.
+  static Jacobian right_jacobian(const Tangent& theta, const series::Angle<Scalar>& a) {
     const Matrix3 W = kinema::hat(theta);
-    return Matrix3::Identity() + Scalar(0.5) * W + series::cot_defect(a) * (W * W);
+    const Matrix3 W2 = theta * theta.transpose() - a.theta_sq * Matrix3::Identity();
+    return Matrix3::Identity() - series::versine_coeff(a) * W + series::sine_defect(a) * W2;
+  }
+  static Jacobian right_jacobian_inverse(const Tangent& theta, const series::Angle<Scalar>& a) {
+    const Matrix3 W = kinema::hat(theta);
+    const Matrix3 W2 = theta * theta.transpose() - a.theta_sq * Matrix3::Identity();
+    return Matrix3::Identity() + Scalar(0.5) * W + series::cot_defect(a) * W2;
   }
 
   // Euler angles with Jacobians. d(R ⊕ δ)/d(angles) is the matrix E_B that maps Euler-angle
@@ -258,32 +263,55 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
   }
 
   // ---- Lie algebra -------------------------------------------------------------------------
-  // Exp(θ) = (cos(θ/2), sin(θ/2) θ/‖θ‖): Solà et al. 2018, eq. 101 (quaternion form of
+  // Exp(θ) = (cos(θ/2), sin(θ/2) θ/‖θ‖): Solà et al. 2018, App. B (quaternion form of
   // Rodrigues' formula). Series below small_angle in θ² (no square root, so Jets stay exact at 0):
   //   cos(θ/2) = 1 − θ²/8 + θ⁴/384,  sin(θ/2)/θ = 1/2 − θ²/48 + θ⁴/3840.
-  static SO3 exp(const Tangent& theta) {
-    using std::cos;
-    using std::sin;
-    using std::sqrt;
-    const Scalar t2 = theta.squaredNorm();
-    const Real small = constants<Scalar>::small_angle;
+  static SO3 exp(const Tangent& theta) { return exp_from_angle(theta, series::Angle<Scalar>(theta.squaredNorm())); }
+  // Exp(θ) with J = Jr(θ), sharing one sincos between the two.
+  static SO3 exp(const Tangent& theta, Jacobian* J) {
+    const series::Angle<Scalar> a(theta.squaredNorm());
+    if (J) *J = right_jacobian(theta, a);
+    return exp_from_angle(theta, a);
+  }
+  // Exp(θ) from the precomputed angle data of θ (a building block for SE(3)).
+  static SO3 exp_from_angle(const Tangent& theta, const series::Angle<Scalar>& a) {
     Scalar real, k;
-    if (value_of(t2) < small * small) {
+    if (a.tiny) {
+      const Scalar& t2 = a.theta_sq;
       real = Scalar(1) - t2 / Scalar(8) + t2 * t2 / Scalar(384);
       k = Scalar(0.5) - t2 / Scalar(48) + t2 * t2 / Scalar(3840);
     } else {
-      const Scalar t = sqrt(t2);
-      real = cos(t / Scalar(2));
-      k = sin(t / Scalar(2)) / t;
+      real = a.half_cos;
+      k = a.half_sin / a.theta;
     }
     return SO3(QuaternionType(real, k * theta.x(), k * theta.y(), k * theta.z()));
   }
 
   // Log(q) = 2 atan2(‖v‖, w) v/‖v‖ with the sign of q chosen so that w ≥ 0 (angle in [0, π]):
-  // Solà et al. 2018, eq. 105. The atan2 form keeps full precision near π, where the matrix
+  // Solà et al. 2018, App. B. The atan2 form keeps full precision near π, where the matrix
   // formula θ/(2 sin θ)(R − Rᵀ) divides 0 by 0. Series below small_angle:
   //   2 atan(n/w)/n = (2/w)(1 − x/3 + x²/5),  x = n²/w².
-  Tangent log() const {
+  Tangent log() const { return log_impl<false>().tau; }
+  // Log with J = Jr⁻¹(Log R); the half-angle cotangent comes from the quaternion (w/‖v‖), no trig.
+  Tangent log(Jacobian* J) const {
+    const LogResult r = log_with_angle();
+    if (J) *J = right_jacobian_inverse(r.tau, r.angle);
+    return r.tau;
+  }
+  // The log and its angle data: sin(θ/2) = ‖v‖/‖q‖ and cos(θ/2) = |w|/‖q‖ are read off the
+  // quaternion, so the coefficients of Jr⁻¹ and of SE(3)'s V⁻¹ need no trigonometric call.
+  struct LogResult {
+    Tangent tau;
+    series::Angle<Scalar> angle;
+  };
+  LogResult log_with_angle() const { return log_impl<true>(); }
+
+ private:
+  struct LogOnly {
+    Tangent tau;
+  };
+  template <bool kWithAngle>
+  std::conditional_t<kWithAngle, LogResult, LogOnly> log_impl() const {
     using std::atan2;
     using std::sqrt;
     Scalar w = q_.w();
@@ -294,17 +322,25 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
     }
     const Scalar n2 = v.squaredNorm();
     const Real small = constants<Scalar>::small_angle;
-    Scalar factor;
     if (value_of(n2) < Real(0.25) * small * small) {
       const Scalar x = n2 / (w * w);
-      factor = Scalar(2) / w * (Scalar(1) - x / Scalar(3) + x * x / Scalar(5));
-    } else {
-      const Scalar n = sqrt(n2);
-      factor = Scalar(2) * atan2(n, w) / n;
+      const Scalar factor = Scalar(2) / w * (Scalar(1) - x / Scalar(3) + x * x / Scalar(5));
+      if constexpr (kWithAngle)
+        return {factor * v, series::Angle<Scalar>(factor * factor * n2)};
+      else
+        return {factor * v};
     }
-    return factor * v;
+    const Scalar n = sqrt(n2);
+    const Scalar half = atan2(n, w);
+    if constexpr (kWithAngle) {
+      const Scalar norm = sqrt(n2 + w * w);
+      return {(Scalar(2) * half / n) * v, series::Angle<Scalar>(Scalar(2) * half, n / norm, w / norm)};
+    } else {
+      return {(Scalar(2) * half / n) * v};
+    }
   }
 
+ public:
   static Matrix3 hat(const Tangent& v) { return kinema::hat(v); }
   static Tangent vee(const Matrix3& M) { return kinema::vee(M); }
   // Ad_R = R (Solà et al. 2018, eq. 141); ad_θ = hat(θ).

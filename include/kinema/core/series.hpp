@@ -22,37 +22,55 @@
 
 namespace kinema::series {
 
-// Holds θ² and (lazily) θ, and whether θ is below a threshold.
+// θ², θ and the sine and cosine of θ/2, computed once and shared by every coefficient below
+// (sin θ = 2 sh ch, 1 − cos θ = 2 sh², cot(θ/2) = ch/sh: one sincos serves them all).
 template <class S>
 struct Angle {
   S theta_sq;
-  S theta;  // valid only when !tiny (computed with sqrt)
+  S theta;            // valid only when !tiny (computed with sqrt)
+  S half_sin, half_cos;  // sin(θ/2), cos(θ/2); valid only when !tiny
   bool tiny;   // θ < Constants::small_angle: the short series of A and B apply
-  bool small;  // θ < Constants::jacobian_series_angle: the long series of C, D apply
-  explicit Angle(const S& t2) : theta_sq(t2) {
+  bool small;  // θ < Constants::jacobian_series_angle: the long series of C, D, E, F apply
+  explicit Angle(const S& t2) : theta_sq(t2), theta(0), half_sin(0), half_cos(1) {
+    using std::cos;
+    using std::sin;
     using std::sqrt;
-    const real_t<S> v = value_of(t2);
+    classify();
+    if (!tiny) {  // one block, so the compiler fuses sin and cos into one sincos
+      theta = sqrt(t2);
+      const S h = theta / S(2);
+      half_sin = sin(h);
+      half_cos = cos(h);
+    }
+  }
+  // When θ/2 is known through its sine and cosine (e.g. from a unit quaternion: θ/2 = atan2(‖v‖, w),
+  // sin = ‖v‖, cos = w), no trigonometric function is evaluated.
+  Angle(const S& t, const S& sin_half, const S& cos_half)
+      : theta_sq(t * t), theta(t), half_sin(sin_half), half_cos(cos_half) {
+    classify();
+  }
+
+ private:
+  void classify() {
+    const real_t<S> v = value_of(theta_sq);
     const real_t<S> tiny_thr = constants<S>::small_angle, small_thr = constants<S>::jacobian_series_angle;
     tiny = v < tiny_thr * tiny_thr;
     small = v < small_thr * small_thr;
-    theta = tiny ? S(0) : sqrt(t2);
   }
 };
 
 // A = sin θ / θ = 1 − θ²/6 + θ⁴/120 − …
 template <class S>
 S sinc(const Angle<S>& a) {
-  using std::sin;
   if (a.tiny) return S(1) - a.theta_sq / S(6) + a.theta_sq * a.theta_sq / S(120);
-  return sin(a.theta) / a.theta;
+  return S(2) * a.half_sin * a.half_cos / a.theta;
 }
 
 // B = (1 − cos θ)/θ² = 1/2 − θ²/24 + θ⁴/720 − …, evaluated as 2 sin²(θ/2)/θ².
 template <class S>
 S versine_coeff(const Angle<S>& a) {
-  using std::sin;
   if (a.tiny) return S(0.5) - a.theta_sq / S(24) + a.theta_sq * a.theta_sq / S(720);
-  const S s = sin(a.theta / S(2)) / a.theta;
+  const S s = a.half_sin / a.theta;
   return S(2) * s * s;
 }
 
@@ -67,7 +85,6 @@ S horner(const S& x, const double (&c)[N]) {
 // C = (θ − sin θ)/θ³ = Σ (−1)^k θ^{2k} / (2k+3)!
 template <class S>
 S sine_defect(const Angle<S>& a) {
-  using std::sin;
   if (a.small) {
     static constexpr double c[] = {1.0 / 6,
                                    -1.0 / 120,
@@ -81,7 +98,7 @@ S sine_defect(const Angle<S>& a) {
     return horner(a.theta_sq, c);
   }
   const S& t = a.theta;
-  return (t - sin(t)) / (t * a.theta_sq);
+  return (t - S(2) * a.half_sin * a.half_cos) / (t * a.theta_sq);
 }
 
 template <class S>
@@ -92,11 +109,8 @@ S cot_defect(const Angle<S>& a);
 // with y = θ/2; the series of D below is the same one shifted). Singular at θ = 2π only.
 template <class S>
 S half_theta_cot(const Angle<S>& a) {
-  using std::cos;
-  using std::sin;
   if (a.small) return S(1) - a.theta_sq * cot_defect(a);
-  const S h = a.theta / S(2);
-  return h * cos(h) / sin(h);
+  return a.theta / S(2) * a.half_cos / a.half_sin;
 }
 
 // D = (1 − (θ/2) cot(θ/2))/θ² = 1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600 + θ⁸/47900160 + …
@@ -123,7 +137,6 @@ S cot_defect(const Angle<S>& a) {
 // E = (cos θ − 1 + θ²/2)/θ⁴ = Σ (−1)^k θ^{2k} / (2k+4)!
 template <class S>
 S cosine_defect(const Angle<S>& a) {
-  using std::cos;
   if (a.small) {
     static constexpr double c[] = {1.0 / 24,
                                    -1.0 / 720,
@@ -136,14 +149,13 @@ S cosine_defect(const Angle<S>& a) {
                                    1.0 / 2432902008176640000.0};
     return horner(a.theta_sq, c);
   }
-  return (cos(a.theta) - S(1) + a.theta_sq / S(2)) / (a.theta_sq * a.theta_sq);
+  // cos θ − 1 = −2 sin²(θ/2)
+  return (a.theta_sq / S(2) - S(2) * a.half_sin * a.half_sin) / (a.theta_sq * a.theta_sq);
 }
 
 // F = (2θ − 3 sin θ + θ cos θ)/(2θ⁵) = Σ_{k≥2} (−1)^k (k − 1) θ^{2k−4} / (2k+1)!
 template <class S>
 S q_block_coeff(const Angle<S>& a) {
-  using std::cos;
-  using std::sin;
   if (a.small) {
     static constexpr double c[] = {1.0 / 120,
                                    -1.0 / 2520,
@@ -157,7 +169,8 @@ S q_block_coeff(const Angle<S>& a) {
     return horner(a.theta_sq, c);
   }
   const S& t = a.theta;
-  return (S(2) * t - S(3) * sin(t) + t * cos(t)) / (S(2) * t * a.theta_sq * a.theta_sq);
+  const S sin_t = S(2) * a.half_sin * a.half_cos, cos_t = S(1) - S(2) * a.half_sin * a.half_sin;
+  return (S(2) * t - S(3) * sin_t + t * cos_t) / (S(2) * t * a.theta_sq * a.theta_sq);
 }
 
 }  // namespace kinema::series
