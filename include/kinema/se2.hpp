@@ -150,7 +150,7 @@ class SE2 : public LieGroupBase<SE2<Scalar_>> {
   }
 
   // Exp(ρ, θ) = (Exp(θ), V ρ), V = [A −B; B A], A = sin θ/θ, B = (1 − cos θ)/θ
-  // (Solà et al. 2018, eqs. 156-158).
+  // (Solà et al. 2018, App. C).
   static SE2 exp(const Tangent& tau) {
     const series::Angle<Scalar> a(tau(2) * tau(2));
     const Scalar A = series::sinc(a), B = tau(2) * series::versine_coeff(a);
@@ -172,7 +172,7 @@ class SE2 : public LieGroupBase<SE2<Scalar_>> {
     return M;
   }
   static Tangent vee(const Matrix3& M) { return Tangent(M(0, 2), M(1, 2), Scalar(0.5) * (M(1, 0) - M(0, 1))); }
-  // Ad = [R  (t_y, −t_x)ᵀ; 0 0 1] (Solà et al. 2018, eq. 159).
+  // Ad = [R  (t_y, −t_x)ᵀ; 0 0 1] (Solà et al. 2018, App. C).
   AdjointMatrix Adjoint() const {
     AdjointMatrix A = AdjointMatrix::Identity();
     A.template topLeftCorner<2, 2>() = R_.matrix();

@@ -134,7 +134,7 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
     return R * p + t_;
   }
 
-  // Q(ρ, θ) of Barfoot 2017 eq. 7.86b (Barfoot & Furgale 2014, eq. 102), the off-diagonal block
+  // Q(ρ, θ) of Barfoot 2017 §7.1 (from Barfoot & Furgale 2014, IEEE T-RO 30(3)), the off-diagonal block
   // of the left Jacobian:
   //   Q = ½ρ× + C (θ×ρ× + ρ×θ× + θ×ρ×θ×) + E (θ×²ρ× + ρ×θ×² − 3 θ×ρ×θ×)
   //         + F (θ×ρ×θ×² + θ×²ρ×θ×),
@@ -156,7 +156,7 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
            Scalar(2) * d * series::q_block_coeff(a) * (theta * theta.transpose() - a.theta_sq * I);
   }
   // Jr(ρ, θ) = [Jr(θ)  Q(−ρ, −θ); 0  Jr(θ)] and its inverse
-  // [Jr⁻¹(θ)  −Jr⁻¹(θ) Q(−ρ, −θ) Jr⁻¹(θ); 0  Jr⁻¹(θ)] (Barfoot 2017 eqs. 7.85-7.87 with
+  // [Jr⁻¹(θ)  −Jr⁻¹(θ) Q(−ρ, −θ) Jr⁻¹(θ); 0  Jr⁻¹(θ)] (Barfoot 2017 §7.1 with
   // Jr(τ) = Jl(−τ); Solà et al. 2018, App. D).
   static Jacobian right_jacobian(const Tangent& tau) {
     return right_jacobian(tau, series::Angle<Scalar>(tau.template tail<3>().squaredNorm()));
@@ -183,7 +183,7 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
 
   // ---- Lie algebra -------------------------------------------------------------------------
   // Exp(ρ, θ) = (Exp(θ), V ρ), V = I + B θ× + C θ×² with B = (1 − cos θ)/θ², C = (θ − sin θ)/θ³
-  // (the lecture's closed form; Barfoot 2017 eq. 7.86; Solà et al. 2018 eqs. 172, 174).
+  // (the lecture's closed form; Barfoot 2017 §7.1; Solà et al. 2018, App. D).
   static SE3 exp(const Tangent& tau) {
     const Vector3 theta = tau.template tail<3>();
     return exp_from_angle(tau, series::Angle<Scalar>(theta.squaredNorm()));
@@ -195,7 +195,7 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
     return exp_from_angle(tau, a);
   }
   // Log(T) = (V⁻¹ t, Log(R)), V⁻¹ = I − ½ θ× + D θ×² with D = (1 − (θ/2) cot(θ/2))/θ²
-  // (Barfoot 2017 eq. 7.85 in closed form; D is regular on [0, π]). The cotangent comes from
+  // (Barfoot 2017 §7.1, in closed form; D is regular on [0, π]). The cotangent comes from
   // the quaternion, so no trigonometric function is evaluated beyond the rotation's atan2.
   Tangent log() const {
     const auto r = R_.log_with_angle();
@@ -220,14 +220,14 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
     tau << M.template topRightCorner<3, 1>(), kinema::vee(M.template topLeftCorner<3, 3>());
     return tau;
   }
-  // Ad_T = [R  t×R; 0  R] for τ = (ρ, θ) (Solà et al. 2018, eq. 181).
+  // Ad_T = [R  t×R; 0  R] for τ = (ρ, θ) (Solà et al. 2018, App. D).
   AdjointMatrix Adjoint() const {
     const Matrix3 R = R_.matrix();
     AdjointMatrix A;
     A << R, kinema::hat(t_) * R, Matrix3::Zero(), R;
     return A;
   }
-  // ad_τ = [θ×  ρ×; 0  θ×] (Barfoot 2017, eq. 7.37 with translation first).
+  // ad_τ = [θ×  ρ×; 0  θ×] (Barfoot 2017 §7.1, with translation first).
   static AdjointMatrix adjoint(const Tangent& tau) {
     const Matrix3 Wx = kinema::hat(tau.template tail<3>());
     AdjointMatrix A;

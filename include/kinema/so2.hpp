@@ -112,7 +112,7 @@ class SO2 : public LieGroupBase<SO2<Scalar_>> {
   static Jacobian right_jacobian(const Tangent&) { return Jacobian::Identity(); }
   static Jacobian right_jacobian_inverse(const Tangent&) { return Jacobian::Identity(); }
 
-  // Exp(θ) = (cos θ, sin θ), Log = atan2(sin, cos) (Solà et al. 2018, eqs. 116-117).
+  // Exp(θ) = (cos θ, sin θ), Log = atan2(sin, cos) (Solà et al. 2018, App. A).
   static SO2 exp(const Tangent& theta) { return from_angle(theta(0)); }
   Tangent log() const { return Tangent(angle()); }
 
@@ -122,7 +122,7 @@ class SO2 : public LieGroupBase<SO2<Scalar_>> {
     return M;
   }
   static Tangent vee(const Matrix2& M) { return Tangent(Scalar(0.5) * (M(1, 0) - M(0, 1))); }
-  // SO(2) is commutative: Ad = 1, ad = 0 (Solà et al. 2018, eq. 123).
+  // SO(2) is commutative: Ad = 1, ad = 0 (Solà et al. 2018, App. A).
   AdjointMatrix Adjoint() const { return AdjointMatrix::Identity(); }
   static AdjointMatrix adjoint(const Tangent&) { return AdjointMatrix::Zero(); }
 

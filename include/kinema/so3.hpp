@@ -343,7 +343,7 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
  public:
   static Matrix3 hat(const Tangent& v) { return kinema::hat(v); }
   static Tangent vee(const Matrix3& M) { return kinema::vee(M); }
-  // Ad_R = R (Solà et al. 2018, eq. 141); ad_θ = hat(θ).
+  // Ad_R = R (Solà et al. 2018, App. B); ad_θ = hat(θ).
   Matrix3 Adjoint() const { return matrix(); }
   static Matrix3 adjoint(const Tangent& theta) { return hat(theta); }
 

@@ -6,10 +6,10 @@
 // its storage (identity, exp, log, inverse, compose, act on one point, matrix, Adjoint, hat, vee,
 // adjoint); the base derives the rest from them, so each formula exists once:
 //   between(b)        = this⁻¹ · b
-//   plus(τ)  = X ⊕ τ  = X · Exp(τ)                right ("local") perturbation, Solà et al. 2018 eq. 25
-//   minus(Y) = X ⊖ Y  = Log(Y⁻¹ · X)              eq. 26
-//   lplus(τ)          = Exp(τ) · X                left ("global") perturbation, eq. 27
-//   lminus(Y)         = Log(X · Y⁻¹)              eq. 28
+//   plus(τ)  = X ⊕ τ  = X · Exp(τ)                right ("local") perturbation, Solà et al. 2018 §III
+//   minus(Y) = X ⊖ Y  = Log(Y⁻¹ · X)
+//   lplus(τ)          = Exp(τ) · X                left ("global") perturbation
+//   lminus(Y)         = Log(X · Y⁻¹)
 //   interpolate(b, t) = X · Exp(t · Log(X⁻¹ · b))
 //   lie_bracket(a, b) = vee(hat(a) hat(b) − hat(b) hat(a))
 //   generator(i)      = hat(e_i)
@@ -21,12 +21,13 @@
 // arguments are separate functions, so asking for none costs nothing. The left-perturbation
 // Jacobians follow from the right ones by the adjoint: left_perturbation_jacobian*() below.
 // A group provides right_jacobian(τ) and right_jacobian_inverse(τ); the left ones are
-// Jl(τ) = Jr(−τ) and Jl⁻¹(τ) = Jr⁻¹(−τ) (Solà et al. 2018, eq. 76).
+// Jl(τ) = Jr(−τ) and Jl⁻¹(τ) = Jr⁻¹(−τ) (Solà et al. 2018, §IV: Jl(τ) = Jr(−τ)).
 #pragma once
 
 #include <Eigen/Core>
 #include <type_traits>
 
+#include "kinema/core/errors.hpp"
 #include "kinema/core/scalar.hpp"
 
 namespace kinema {
@@ -77,6 +78,7 @@ class LieGroupBase {
   Eigen::Matrix<Scalar, Dim, P::ColsAtCompileTime> act(const Eigen::MatrixBase<P>& points) const {
     static_assert(P::RowsAtCompileTime == Dim || P::RowsAtCompileTime == Eigen::Dynamic,
                   "kinema: act() takes a matrix with one point per column");
+    if (points.rows() != Dim) detail::fail("act: expected a matrix with ", Dim, " rows (one point per column), got ", points.rows(), " rows");
     Eigen::Matrix<Scalar, Dim, P::ColsAtCompileTime> out;
     if constexpr (Traits::has_translation) {
       out.noalias() = derived().rotation_matrix() * points;
@@ -102,13 +104,13 @@ class LieGroupBase {
   }
 
   // ---- the same operations with Jacobians (right perturbations; Solà et al. 2018) ----------
-  // Z = X·Y: J_X = Ad_{Y⁻¹}, J_Y = I (eqs. 170-171).
+  // Z = X·Y: J_X = Ad_{Y⁻¹}, J_Y = I (Solà et al. 2018, §IV, composition).
   Derived compose(const Derived& other, Jacobian* J_this, Jacobian* J_other) const {
     if (J_this) *J_this = other.inverse().Adjoint();
     if (J_other) J_other->setIdentity();
     return derived().compose(other);
   }
-  // X⁻¹: J = −Ad_X (eq. 160).
+  // X⁻¹: J = −Ad_X (§IV, inverse).
   Derived inverse(Jacobian* J) const {
     if (J) *J = -derived().Adjoint();
     return derived().inverse();
@@ -120,25 +122,25 @@ class LieGroupBase {
     if (J_other) J_other->setIdentity();
     return D;
   }
-  // Exp(τ): J = Jr(τ) (eq. 79).
+  // Exp(τ): J = Jr(τ) (§IV, Exp).
   static Derived exp(const Tangent& tau, Jacobian* J) {
     if (J) *J = Derived::right_jacobian(tau);
     return Derived::exp(tau);
   }
-  // Log(X): J = Jr⁻¹(Log X) (eq. 80).
+  // Log(X): J = Jr⁻¹(Log X) (§IV, Log).
   Tangent log(Jacobian* J) const {
     const Tangent tau = derived().log();
     if (J) *J = Derived::right_jacobian_inverse(tau);
     return tau;
   }
-  // X ⊕ τ: J_X = Ad_{Exp(τ)}⁻¹, J_τ = Jr(τ) (eqs. 179-180 of the arXiv version).
+  // X ⊕ τ: J_X = Ad_{Exp(τ)}⁻¹, J_τ = Jr(τ) (§IV, plus).
   Derived plus(const Tangent& tau, Jacobian* J_this, Jacobian* J_tau = nullptr) const {
     const Derived E = Derived::exp(tau);
     if (J_this) *J_this = E.inverse().Adjoint();
     if (J_tau) *J_tau = Derived::right_jacobian(tau);
     return derived().compose(E);
   }
-  // X ⊖ Y = τ: J_X = Jr⁻¹(τ), J_Y = −Jl⁻¹(τ) (eqs. 181-182).
+  // X ⊖ Y = τ: J_X = Jr⁻¹(τ), J_Y = −Jl⁻¹(τ) (§IV, minus).
   Tangent minus(const Derived& other, Jacobian* J_this, Jacobian* J_other = nullptr) const {
     const Tangent tau = minus(other);
     if (J_this) *J_this = Derived::right_jacobian_inverse(tau);
@@ -192,7 +194,7 @@ class LieGroupBase {
 
   // ---- left (global) perturbation Jacobians from right ones ---------------------------------
   // With X ⊕ δ = Exp(δ)·X on an input and an output instead of the right perturbation
-  // (Solà et al. 2018, eq. 47: J^L = Ad_Y · J^R · Ad_X⁻¹):
+  // (Solà et al. 2018, §IV, relation of left and right Jacobians: J^L = Ad_Y · J^R · Ad_X⁻¹):
   //   group → group:   J^L = Ad_out · J^R · Ad_in⁻¹
   //   group → vector:  J^L = J^R · Ad_in⁻¹
   //   vector → group:  J^L = Ad_out · J^R

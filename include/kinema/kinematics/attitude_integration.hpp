@@ -98,7 +98,7 @@ void check_rate_samples(const char* who, const std::vector<S>& timestamps, std::
 
 // ---- one step ---------------------------------------------------------------------------------
 
-// R · Exp(ω h): exact for a rate that is constant over the step (Solà et al. 2018, eq. 25 with
+// R · Exp(ω h): exact for a rate that is constant over the step (Solà et al. 2018, §III, right plus, with
 // τ = ω h; the lecture's R(t) = e^{tω}).
 template <class S>
 SO3<S> exponential_step(const SO3<S>& R, const Eigen::Matrix<S, 3, 1>& omega_body, const S& dt) {

@@ -12,7 +12,7 @@
 // Derivation (the lecture notes' 3-2-1 construction, "Euler angles are measured relative to
 // intermediate coordinate frames", generalised to every sequence): d/dt R_a(x) = R_a(x)·hat(e_a)·ẋ
 // for an elementary rotation about axis a, and R·hat(v)·Rᵀ = hat(R v) (the identity behind
-// Ad_R = R, Solà et al. 2018, eq. 141). For intrinsic (a1, a2, a3) with R = R1(α) R2(β) R3(γ):
+// Ad_R = R, Solà et al. 2018, App. B). For intrinsic (a1, a2, a3) with R = R1(α) R2(β) R3(γ):
 //   ω_B = R3ᵀ R2ᵀ e_a1 α̇ + R3ᵀ e_a2 β̇ + e_a3 γ̇,       ω_W = e_a1 α̇ + R1 e_a2 β̇ + R1 R2 e_a3 γ̇;
 // for extrinsic (a1, a2, a3) with R = R3(γ) R2(β) R1(α):
 //   ω_W = R3 R2 e_a1 α̇ + R3 e_a2 β̇ + e_a3 γ̇,          ω_B = e_a1 α̇ + R1ᵀ e_a2 β̇ + R1ᵀ R2ᵀ e_a3 γ̇.
