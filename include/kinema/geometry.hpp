@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <numeric>
 #include <vector>
 
 #include "kinema/core/errors.hpp"
@@ -113,6 +114,7 @@ SO3<S> chordal_mean(const std::vector<SO3<S>>& rotations, const std::vector<S>& 
   if (rotations.empty()) detail::fail("chordal_mean: empty set of rotations");
   if (!weights.empty() && weights.size() != rotations.size())
     detail::fail("chordal_mean: ", weights.size(), " weights for ", rotations.size(), " rotations");
+  if (!weights.empty() && !(value_of(std::accumulate(weights.begin(), weights.end(), S(0))) > 0)) detail::fail("chordal_mean: weights must have a positive sum");
   Eigen::Matrix<S, 4, 4> M = Eigen::Matrix<S, 4, 4>::Zero();
   for (size_t i = 0; i < rotations.size(); ++i) {
     const Eigen::Matrix<S, 4, 1> q = rotations[i].quaternion().coeffs();
