@@ -137,7 +137,7 @@ int run(PgoArgs& a, kinema::io::PoseGraph<D> g, const std::string& name, Clock::
   std::printf("  initial cost            %.10e\n", s.initial_cost);
   std::printf("  final cost              %.10e\n", s.final_cost);
   std::printf("  iterations              %d (%d successful)\n", s.iterations, s.successful_steps);
-  std::printf("  solve time              %.4f s\n", s.solve_seconds);
+  std::printf("  solve time              %.4f s (CPU %.4f s)\n", s.solve_seconds, s.solve_cpu_seconds);
   std::printf("  total time              %.4f s\n", total);
   std::printf("  termination             %s%s\n", s.converged ? "converged: " : "", s.termination.c_str());
 
@@ -148,7 +148,7 @@ int run(PgoArgs& a, kinema::io::PoseGraph<D> g, const std::string& name, Clock::
        << "\", \"poses\": " << s.poses << ", \"edges\": " << s.edges << ", \"initial_cost\": " << s.initial_cost
        << ", \"final_cost\": " << s.final_cost << ", \"iterations\": " << s.iterations
        << ", \"init_seconds\": " << init_seconds << ", \"setup_seconds\": " << s.setup_seconds
-       << ", \"solve_seconds\": " << s.solve_seconds << ", \"total_seconds\": " << total
+       << ", \"solve_seconds\": " << s.solve_seconds << ", \"solve_cpu_seconds\": " << s.solve_cpu_seconds << ", \"total_seconds\": " << total
        << ", \"repaired\": " << w.repaired << ", \"converged\": " << (s.converged ? "true" : "false") << "}\n";
   }
   if (!a.output.empty()) {

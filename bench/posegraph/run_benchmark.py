@@ -55,10 +55,10 @@ def gtsam_problem(graph_path, initial_path):
 
 
 def gtsam_run(graph, initial):
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     opt = gtsam.LevenbergMarquardtOptimizer(graph, initial, gtsam.LevenbergMarquardtParams())
     result = opt.optimize()
-    return time.perf_counter() - t, graph.error(result), opt.iterations()
+    return time.perf_counter() - t, graph.error(result), opt.iterations(), time.process_time() - c
 
 
 def kinema_run(exe, path, init, tmp, write_initial=None):
@@ -100,6 +100,8 @@ def main():
                         k_runs.append(kinema_run(a.kinema, path, init, tmp))
                 k_t = statistics.median(k["solve_seconds"] for k in k_runs)
                 g_t = statistics.median(g[0] for g in g_runs)
+                k_c = statistics.median(k["solve_cpu_seconds"] for k in k_runs)
+                g_c = statistics.median(g[3] for g in g_runs)
                 k_cost, g_cost = first["final_cost"], g_runs[-1][1]
                 row = {
                     "set": name, "init": init, "poses": first["poses"], "edges": first["edges"],
@@ -107,19 +109,20 @@ def main():
                     "kinema_cost": k_cost, "gtsam_cost": g_cost,
                     "rel_diff": (k_cost - g_cost) / g_cost,
                     "kinema_iters": first["iterations"], "gtsam_iters": g_runs[-1][2],
-                    "kinema_s": k_t, "gtsam_s": g_t, "chordal_s": first["init_seconds"],
+                    "kinema_s": k_t, "gtsam_s": g_t, "kinema_cpu_s": k_c, "gtsam_cpu_s": g_c, "chordal_s": first["init_seconds"],
                     "kinema_setup_s": statistics.median(k["setup_seconds"] for k in k_runs),
                 }
                 rows.append(row)
                 print(json.dumps(row), flush=True)
     lines = [
-        "| data set | init | initial cost | kinema final | GTSAM final | rel. diff | iters k / G | solve s kinema | solve s GTSAM | chordal s |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| data set | init | initial cost | kinema final | GTSAM final | rel. diff | iters k / G "
+        "| solve s kinema | solve s GTSAM | CPU s kinema | CPU s GTSAM | chordal s |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        lines.append("| %s | %s | %.6e | %.7g | %.7g | %+.1e | %d / %d | %.3f | %.3f | %s |" % (
+        lines.append("| %s | %s | %.6e | %.7g | %.7g | %+.1e | %d / %d | %.3f | %.3f | %.3f | %.3f | %s |" % (
             r["set"], r["init"], r["initial_cost"], r["kinema_cost"], r["gtsam_cost"], r["rel_diff"],
-            r["kinema_iters"], r["gtsam_iters"], r["kinema_s"], r["gtsam_s"],
+            r["kinema_iters"], r["gtsam_iters"], r["kinema_s"], r["gtsam_s"], r["kinema_cpu_s"], r["gtsam_cpu_s"],
             "%.3f" % r["chordal_s"] if r["init"] == "chordal" else "-"))
     table = "\n".join(lines)
     print()

@@ -11,6 +11,7 @@
 #include <ceres/ceres.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -48,6 +49,7 @@ struct SolveSummary {
   int iterations = 0;          // minimiser iterations (Ceres's iteration 0 is the start, not counted)
   int successful_steps = 0;
   double solve_seconds = 0;    // ceres::Solve wall time (pre-processing, iterations)
+  double solve_cpu_seconds = 0;  // the same, process CPU time (all threads; less sensitive to load)
   double setup_seconds = 0;    // whitening and building the problem
   bool converged = false;
   std::string termination;     // Ceres's message
@@ -145,9 +147,12 @@ SolveSummary optimize(io::PoseGraph<D>& g, const SolverOptions& opt = {}) {
     so.callbacks.push_back(cb.get());
   }
   const auto t1 = std::chrono::steady_clock::now();
+  const std::clock_t c1 = std::clock();
   ::ceres::Solver::Summary summary;
   ::ceres::Solve(so, &problem, &summary);
+  const std::clock_t c2 = std::clock();
   const auto t2 = std::chrono::steady_clock::now();
+  out.solve_cpu_seconds = static_cast<double>(c2 - c1) / CLOCKS_PER_SEC;
   if (opt.full_report) *opt.full_report = summary.FullReport();
 
   out.setup_seconds = std::chrono::duration<double>(t1 - t0).count();
