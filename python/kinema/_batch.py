@@ -61,12 +61,13 @@ def as_float_array(x: Any, name: str) -> np.ndarray:
             return x
     a = np.asarray(x)
     dt = a.dtype
+    # (np.asarray with order="C", not np.ascontiguousarray, which would make a scalar 1-D)
     if dt == _F64 or dt == _F32:
-        return a if a.flags.c_contiguous else np.ascontiguousarray(a)
+        return a if a.flags.c_contiguous else np.asarray(a, order="C")
     if dt.kind in "iub":
-        return np.ascontiguousarray(a, dtype=np.float64)
+        return np.asarray(a, dtype=np.float64, order="C")
     if dt == np.float16:
-        return np.ascontiguousarray(a, dtype=np.float32)
+        return np.asarray(a, dtype=np.float32, order="C")
     raise TypeError(
         f"{name}: unsupported dtype {dt}; kinema computes in float64 or float32 "
         "(integer and boolean input is converted to float64)"

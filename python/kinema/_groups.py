@@ -194,7 +194,7 @@ class SE3(LieGroup):
         """``(translation (..., 3), rotation SO3)``.
 
         >>> from kinema import SE3
-        >>> t, r = SE3.identity().as_components(); t, r.magnitude()
+        >>> t, r = SE3.identity().as_components(); t, float(r.magnitude())
         (array([0., 0., 0.]), 0.0)
         """
         return self.translation, self.rotation

@@ -95,7 +95,7 @@ class SO3(LieGroup):
         >>> from kinema import SO3
         >>> SO3.from_quat([1, 0, 0, 1]).as_quat().round(6)
         array([0.707107, 0.      , 0.      , 0.707107])
-        >>> SO3.from_quat([1, 0, 0, 0], scalar_first=True).magnitude()
+        >>> float(SO3.from_quat([1, 0, 0, 0], scalar_first=True).magnitude())
         0.0
         """
         q = as_float_array(quat, "from_quat")
@@ -112,7 +112,7 @@ class SO3(LieGroup):
         """From quaternions in (x, y, z, w) order (checked like :meth:`from_quat`).
 
         >>> from kinema import SO3
-        >>> SO3.from_xyzw([0, 0, 0, 1]).magnitude()
+        >>> float(SO3.from_xyzw([0, 0, 0, 1]).magnitude())
         0.0
         """
         return cls.from_quat(quat, scalar_first=False, **kwargs)
@@ -122,7 +122,7 @@ class SO3(LieGroup):
         """From quaternions in (w, x, y, z) order (checked like :meth:`from_quat`).
 
         >>> from kinema import SO3
-        >>> SO3.from_wxyz([1, 0, 0, 0]).magnitude()
+        >>> float(SO3.from_wxyz([1, 0, 0, 0]).magnitude())
         0.0
         """
         return cls.from_quat(quat, scalar_first=True, **kwargs)
@@ -188,7 +188,7 @@ class SO3(LieGroup):
 
         >>> import numpy as np
         >>> from kinema import SO3
-        >>> SO3.project(2 * np.eye(3)).magnitude()
+        >>> float(SO3.project(2 * np.eye(3)).magnitude())
         0.0
         """
         return cls.from_matrix(matrix, project=True)
@@ -367,7 +367,7 @@ class SO3(LieGroup):
 
         >>> from kinema import SO3
         >>> r = SO3.from_euler("z", [[10], [20], [30]], degrees=True)
-        >>> r.mean().as_euler("zyx", degrees=True).round(9)
+        >>> r.mean().as_euler("zyx", degrees=True).round(9) + 0.0
         array([20.,  0.,  0.])
         """
         q = self._p

@@ -1,4 +1,5 @@
-// kinema._kinema: the compiled core of the Python package (nanobind).
+// kinema._kinema: the compiled core of the Python package (nanobind). Shared templates; one
+// translation unit per group (bind_*.cpp) instantiates them, module.cpp defines the module.
 //
 // The binding is thin on purpose (DESIGN.md §3): every function takes C-contiguous NumPy arrays
 // that the Python layer has already checked and shaped, loops over the batch in C++ with the GIL
@@ -14,8 +15,10 @@
 // std::invalid_argument message of the C++ core. The Python layer turns that into a ValueError
 // naming the (unravelled) batch index.
 //
-// Adding a group is one line in NB_MODULE: bind_group<SE3>(m, "se3") instantiates the whole
-// Lie-group API of LieGroupBase for float and double.
+// Adding a group is one line: bind_group<SE3>(m, "se3") instantiates the whole Lie-group API of
+// LieGroupBase (and its Jacobians) for float and double.
+#pragma once
+
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/pair.h>
@@ -32,19 +35,6 @@
 #include <vector>
 
 #include <kinema/kinema.hpp>
-#include <kinema/so3.hpp>
-#if __has_include(<kinema/se3.hpp>)
-#include <kinema/se3.hpp>
-#define KINEMA_PY_HAS_SE3 1
-#endif
-#if __has_include(<kinema/so2.hpp>)
-#include <kinema/so2.hpp>
-#define KINEMA_PY_HAS_SO2 1
-#endif
-#if __has_include(<kinema/se2.hpp>)
-#include <kinema/se2.hpp>
-#define KINEMA_PY_HAS_SE2 1
-#endif
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -59,7 +49,7 @@ using Out = nb::ndarray<S, nb::c_contig, nb::device::cpu>;
 // ---- threads -----------------------------------------------------------------------------------
 // Single-threaded by default (always safe); kinema.set_num_threads(n) allows n worker threads for
 // batches of at least kMinPerThread elements per thread.
-std::atomic<int> g_num_threads{1};
+inline std::atomic<int> g_num_threads{1};
 constexpr std::size_t kMinPerThread = 20000;
 // Batches shorter than this keep the GIL: releasing and re-acquiring it costs more than the loop.
 constexpr std::size_t kReleaseGilFrom = 512;
@@ -492,256 +482,10 @@ void bind_group(nb::module_& m, const char* prefix) {
   bind_jacobians_scalar<Group<float>>(m, prefix);
 }
 
-// ---- SO(3): the SciPy-compatible conversions ---------------------------------------------------
-template <class S>
-struct SO3Ops {
-  using G = SO3<S>;
-  using Q = Eigen::Quaternion<S>;
-  using V3 = Eigen::Matrix<S, 3, 1>;
-  using M3 = Eigen::Matrix<S, 3, 3>;
-
-  static void store(const Q& q, S* o) { VectorOut<S, 4>{o} = q.coeffs(); }
-
-  // Quaternion from an orthonormal matrix with SciPy's branch choice (Markley 2008): the largest
-  // of (R00, R11, R22, trace), ties going to the diagonal, gives the positive component. The
-  // quaternion is the same as kinema::matrix_to_quaternion's up to this tie-break, which fixes the
-  // sign (SciPy-compatible as_quat for matrices like a 90° turn about x).
-  static Q quaternion_of_matrix(const M3& R) {
-    const S tr = R.trace();
-    int choice = 0;
-    S best = R(0, 0);
-    if (R(1, 1) > best) best = R(1, 1), choice = 1;
-    if (R(2, 2) > best) best = R(2, 2), choice = 2;
-    if (tr > best) choice = 3;
-    Eigen::Matrix<S, 4, 1> v;  // x y z w
-    if (choice == 3) {
-      v << R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1), S(1) + tr;
-    } else {
-      const int i = choice, j = (i + 1) % 3, k = (j + 1) % 3;
-      v(i) = S(1) - tr + S(2) * R(i, i);
-      v(j) = R(j, i) + R(i, j);
-      v(k) = R(k, i) + R(i, k);
-      v(3) = R(k, j) - R(j, k);
-    }
-    v /= v.norm();
-    return Q(v(3), v(0), v(1), v(2));
-  }
-
-  static CheckResult from_quat(In<S> q, Out<S> out, bool normalize, bool scalar_first, double tol) {
-    return run_checked(
-        dst(out, 4),
-        [=](S* o, const S* p) {
-          Q in = scalar_first ? Q(p[0], p[1], p[2], p[3]) : Q(p[3], p[0], p[1], p[2]);
-          if (normalize) {
-            // Scale by the largest component first, so that neither huge (norm overflow) nor tiny
-            // (norm underflow) quaternions are mistaken for zero: only q = 0 is rejected.
-            const S m = in.coeffs().cwiseAbs().maxCoeff();
-            if (std::isfinite(m) && m > S(0)) in.coeffs() /= m;
-            store(G::from_quaternion_normalized(in).quaternion(), o);
-          } else {
-            store(G::from_quaternion(in, S(tol)).quaternion(), o);
-          }
-        },
-        src(q, 4));
-  }
-  // Canonical form: w ≥ 0, and at w = 0 the first non-zero of (x, y, z) positive.
-  template <class V>
-  static bool canonical_flip(const V& p) {
-    const S x = p[0], y = p[1], z = p[2], w = p[3];
-    return w < 0 || (w == 0 && (x < 0 || (x == 0 && (y < 0 || (y == 0 && z < 0)))));
-  }
-  static void as_quat(In<S> q, Out<S> out, bool canonical, bool scalar_first) {
-    run(dst(out, 4),
-        [=](S* o, const S* p) {
-          S x = p[0], y = p[1], z = p[2], w = p[3];
-          if (canonical && canonical_flip(p)) x = -x, y = -y, z = -z, w = -w;
-          if (scalar_first)
-            o[0] = w, o[1] = x, o[2] = y, o[3] = z;
-          else
-            o[0] = x, o[1] = y, o[2] = z, o[3] = w;
-        },
-        src(q, 4));
-  }
-  // project = true (SciPy's default): the nearest rotation (U Vᵀ of the SVD) for a matrix that is
-  // not orthonormal within SciPy's test (|MMᵀ − I| ≤ 1e-12 + 1e-5·I entrywise); raises for
-  // det ≤ 0 or non-finite entries. project = false: the core's strict check within tol.
-  static CheckResult from_matrix(In<S> m, Out<S> out, bool project, double tol) {
-    return run_checked(
-        dst(out, 4),
-        [=](S* o, const S* p) {
-          const M3 R = MatrixView<S, 3, 3>(p);
-          if (!project) {
-            G::from_matrix(R, S(tol));  // throws with the core's message
-            store(quaternion_of_matrix(R), o);
-            return;
-          }
-          if (!all_finite(R)) detail::fail("from_matrix: matrix has a non-finite entry (NaN or Inf)");
-          const S det = R.determinant();
-          if (!(det > S(0)))
-            detail::fail("from_matrix: matrix has determinant ", det,
-                         " (a reflection or a degenerate matrix, not a rotation)");
-          const M3 gram = R * R.transpose();
-          bool orthogonal = true;
-          for (int r = 0; r < 3 && orthogonal; ++r)
-            for (int c = 0; c < 3; ++c) {
-              const double id = r == c ? 1.0 : 0.0;
-              if (!(std::abs(double(gram(r, c)) - id) <= 1e-12 + 1e-5 * id)) {
-                orthogonal = false;
-                break;
-              }
-            }
-          store(quaternion_of_matrix(orthogonal ? R : M3(project_to_rotation(R))), o);
-        },
-        src(m, 9));
-  }
-  static CheckResult from_rotvec(In<S> v, Out<S> out, double scale) {
-    return run_checked(
-        dst(out, 4),
-        [=](S* o, const S* p) {
-          store(G::from_rotation_vector(V3(VectorView<S, 3>(p)) * S(scale)).quaternion(), o);
-        },
-        src(v, 3));
-  }
-  static void as_rotvec(In<S> q, Out<S> out, double scale) {
-    // SciPy's as_rotvec takes the canonical quaternion first, which decides the sign of the
-    // axis at exactly π (w = 0); the core's log keeps q there. Same vector otherwise.
-    run(dst(out, 3),
-        [=](S* o, const S* p) {
-          Eigen::Matrix<S, 4, 1> c(p[0], p[1], p[2], p[3]);
-          if (canonical_flip(c)) c = -c;
-          VectorOut<S, 3>{o} = G::from_storage_unchecked(c).log() * S(scale);
-        },
-        src(q, 4));
-  }
-  static CheckResult from_euler(const std::string& seq, In<S> angles, Out<S> out, double scale) {
-    const EulerSequence sequence(seq);  // throws std::invalid_argument → ValueError
-    return run_checked(
-        dst(out, 4),
-        [&sequence, scale](S* o, const S* p) {
-          store(G::from_euler(sequence, V3(VectorView<S, 3>(p)) * S(scale)).quaternion(), o);
-        },
-        src(angles, 3));
-  }
-  // Returns (number of elements in gimbal lock, first such index or −1). Angles are in the
-  // core's canonical ranges (first and third in [−π, π]; SciPy may return −π where kinema
-  // returns π and vice versa: the same angle).
-  static std::pair<std::int64_t, std::int64_t> as_euler(const std::string& seq, In<S> q, Out<S> out,
-                                                         double scale) {
-    const EulerSequence sequence(seq);
-    const Src<S> s = src(q, 4);
-    const Dst<S> d = dst(out, 3);
-    check_count(s, d.n);
-    std::atomic<std::int64_t> locks{0};
-    std::atomic<std::int64_t> first{-1};
-    auto body = [&](std::size_t b, std::size_t e) {
-      std::int64_t local = 0, local_first = -1;
-      for (std::size_t i = b; i < e; ++i) {
-        bool lock = false;
-        const S* p = s.at(i);
-        V3 a = quaternion_to_euler(sequence, Q(p[3], p[0], p[1], p[2]), &lock);
-        a *= S(scale);
-        VectorOut<S, 3>{d.at(i)} = a;
-        if (lock) {
-          if (local == 0) local_first = static_cast<std::int64_t>(i);
-          ++local;
-        }
-      }
-      if (local) {
-        locks += local;
-        std::int64_t cur = first.load();
-        while ((cur < 0 || local_first < cur) && !first.compare_exchange_weak(cur, local_first)) {
-        }
-      }
-    };
-    if (d.n >= kReleaseGilFrom) {
-      nb::gil_scoped_release release;
-      parallel_for(d.n, body);
-    } else {
-      body(0, d.n);
-    }
-    return {locks.load(), first.load()};
-  }
-  // Modified Rodrigues parameters p = v / (1 + w) with w ≥ 0 (SciPy's as_mrp) and back,
-  // q = (2p, 1 − |p|²) / (1 + |p|²).
-  static CheckResult from_mrp(In<S> mrp, Out<S> out) {
-    return run_checked(
-        dst(out, 4),
-        [](S* o, const S* p) {
-          const V3 v = VectorView<S, 3>(p);
-          if (!all_finite(v)) detail::fail("from_mrp: non-finite MRP ", v.transpose());
-          const S n2 = v.squaredNorm(), d = S(1) + n2;
-          o[0] = S(2) * v.x() / d, o[1] = S(2) * v.y() / d, o[2] = S(2) * v.z() / d, o[3] = (S(1) - n2) / d;
-        },
-        src(mrp, 3));
-  }
-  static void as_mrp(In<S> q, Out<S> out) {
-    run(dst(out, 3),
-        [](S* o, const S* p) {
-          const S sign = p[3] < 0 ? S(-1) : S(1);
-          const S d = S(1) + sign * p[3];
-          o[0] = sign * p[0] / d, o[1] = sign * p[1] / d, o[2] = sign * p[2] / d;
-        },
-        src(q, 4));
-  }
-  static void magnitude(In<S> q, Out<S> out) {
-    run(dst(out, 1), [](S* o, const S* p) { *o = G::from_storage_unchecked(VectorView<S, 4>(p)).angle(); },
-        src(q, 4));
-  }
-  // Re-normalises each quaternion (used after NumPy arithmetic such as the mean).
-  static CheckResult normalize(In<S> q, Out<S> out) {
-    return run_checked(
-        dst(out, 4),
-        [](S* o, const S* p) {
-          store(G::from_quaternion_normalized(Q(p[3], p[0], p[1], p[2])).quaternion(), o);
-        },
-        src(q, 4));
-  }
-};
-
-template <class S>
-void bind_so3_scalar(nb::module_& m) {
-  using O = SO3Ops<S>;
-  m.def("so3_from_quat", &O::from_quat, "q"_a, "out"_a, "normalize"_a, "scalar_first"_a, "tol"_a);
-  m.def("so3_as_quat", &O::as_quat, "q"_a, "out"_a, "canonical"_a, "scalar_first"_a);
-  m.def("so3_from_matrix", &O::from_matrix, "m"_a, "out"_a, "project"_a, "tol"_a);
-  m.def("so3_from_rotvec", &O::from_rotvec, "v"_a, "out"_a, "scale"_a);
-  m.def("so3_as_rotvec", &O::as_rotvec, "q"_a, "out"_a, "scale"_a);
-  m.def("so3_from_euler", &O::from_euler, "seq"_a, "angles"_a, "out"_a, "scale"_a);
-  m.def("so3_as_euler", &O::as_euler, "seq"_a, "q"_a, "out"_a, "scale"_a);
-  m.def("so3_from_mrp", &O::from_mrp, "mrp"_a, "out"_a);
-  m.def("so3_as_mrp", &O::as_mrp, "q"_a, "out"_a);
-  m.def("so3_magnitude", &O::magnitude, "q"_a, "out"_a);
-  m.def("so3_normalize", &O::normalize, "q"_a, "out"_a);
-}
+// Defined in the bind_*.cpp translation units.
+void bind_so3(nb::module_& m);
+void bind_se3(nb::module_& m);
+void bind_planar(nb::module_& m);
+void bind_kinematics(nb::module_& m);
 
 }  // namespace kinema::python
-
-NB_MODULE(_kinema, m) {
-  using namespace kinema::python;
-  m.doc() = "kinema's compiled core: batched kernels over NumPy arrays (use the kinema package).";
-
-  nb::register_exception_translator([](const std::exception_ptr& p, void*) {
-    try {
-      std::rethrow_exception(p);
-    } catch (const std::invalid_argument& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
-
-  m.def("set_num_threads", [](int n) { g_num_threads = std::max(1, n); }, "n"_a);
-  m.def("get_num_threads", [] { return g_num_threads.load(); });
-  m.attr("min_batch_per_thread") = kMinPerThread;
-
-  bind_group<kinema::SO3>(m, "so3");
-  bind_so3_scalar<double>(m);
-  bind_so3_scalar<float>(m);
-#ifdef KINEMA_PY_HAS_SE3
-  bind_group<kinema::SE3>(m, "se3");
-#endif
-#ifdef KINEMA_PY_HAS_SO2
-  bind_group<kinema::SO2>(m, "so2");
-#endif
-#ifdef KINEMA_PY_HAS_SE2
-  bind_group<kinema::SE2>(m, "se2");
-#endif
-}

@@ -1,0 +1,24 @@
+// The module kinema._kinema (see binding.hpp).
+#include "binding.hpp"
+
+NB_MODULE(_kinema, m) {
+  using namespace kinema::python;
+  m.doc() = "kinema's compiled core: batched kernels over NumPy arrays (use the kinema package).";
+
+  nb::register_exception_translator([](const std::exception_ptr& p, void*) {
+    try {
+      std::rethrow_exception(p);
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  m.def("set_num_threads", [](int n) { g_num_threads = std::max(1, n); }, "n"_a);
+  m.def("get_num_threads", [] { return g_num_threads.load(); });
+  m.attr("min_batch_per_thread") = kMinPerThread;
+
+  bind_so3(m);
+  bind_se3(m);
+  bind_planar(m);
+  bind_kinematics(m);
+}
