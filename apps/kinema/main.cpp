@@ -188,9 +188,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
 #ifdef KINEMA_HAVE_OPENMP
-  // SuiteSparse (CHOLMOD) opens OpenMP regions inside Ceres's linear solver; on a machine whose
-  // cores are busy, idle OpenMP threads spinning at their barriers cost more than they save, so
-  // they follow --threads too.
+  // CHOLMOD (SuiteSparse 5) opens OpenMP regions inside Ceres's linear solver with a fixed team
+  // of 4 threads (its CHOLMOD_OMP_NUM_THREADS), whatever the machine. On 2 busy cores those
+  // threads mostly spin at barriers (on sphere2500, 20% of the process's profile samples were
+  // in those three worker threads). Dynamic teams let the OpenMP runtime give such a region only the
+  // cores that are idle (libgomp: online CPUs minus the load average), and --threads caps them.
+  omp_set_dynamic(1);
   omp_set_num_threads(a.threads);
 #endif
   const auto t_start = Clock::now();
