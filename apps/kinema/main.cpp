@@ -188,8 +188,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
 #ifdef KINEMA_HAVE_OPENMP
-  // CHOLMOD (SuiteSparse 5) opens OpenMP regions inside Ceres's linear solver with a fixed team
-  // of 4 threads (its CHOLMOD_OMP_NUM_THREADS), whatever the machine. On 2 busy cores those
+  // CHOLMOD (SuiteSparse 5) opens OpenMP regions inside Ceres's linear solver with a team size
+  // fixed when it was compiled (CHOLMOD_OMP_NUM_THREADS; Debian's build runs 4 threads, whatever
+  // the machine, and omp_set_num_threads does not change it). On 2 busy cores those
   // threads mostly spin at barriers (on sphere2500, 20% of the process's profile samples were
   // in those three worker threads). Dynamic teams let the OpenMP runtime give such a region only the
   // cores that are idle (libgomp: online CPUs minus the load average), and --threads caps them.
