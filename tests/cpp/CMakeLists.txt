@@ -73,3 +73,8 @@ endif()
 # at every public entry point.
 kinema_add_test(test_trajectory_io test_trajectory_io.cpp)
 target_compile_definitions(test_trajectory_io PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The `kinema pgo` program (built when Ceres and CLI11 are found).
+if(TARGET kinema_cli)
+  add_test(NAME kinema_pgo_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_pgo_cli.sh $<TARGET_FILE:kinema_cli>)
+endif()
