@@ -13,6 +13,7 @@ from . import _kinema
 from ._batch import (
     LieGroup,
     _F64,
+    _jacobian_side,
     as_float_array,
     broadcast_batches,
     cast,
@@ -85,12 +86,14 @@ class SO3(LieGroup):
     # ---- quaternions --------------------------------------------------------------------------
     @classmethod
     def from_quat(cls, quat: Any, *, scalar_first: bool = False, normalize: bool = True,
-                  tol: Optional[float] = None) -> "SO3":
+                  tol: Optional[float] = None, jacobians: Any = False) -> Any:
         """From quaternions ``(..., 4)``, (x, y, z, w) or with ``scalar_first=True`` (w, x, y, z).
 
         As SciPy, quaternions are normalised (``normalize=True``): a zero-norm or non-finite one is
         a ValueError naming its batch index. With ``normalize=False`` a quaternion whose norm is off
         from 1 by more than ``tol`` (1e-9 in float64, 1e-5 in float32) is rejected instead.
+        ``jacobians=True`` also returns dδ/dq ``(..., 3, 4)`` (columns in the input order; the
+        right perturbation δ of R caused by a change of the unnormalised quaternion).
 
         >>> from kinema import SO3
         >>> SO3.from_quat([1, 0, 0, 1]).as_quat().round(6)
@@ -103,9 +106,29 @@ class SO3(LieGroup):
         if tol is None:
             tol = 1e-9 if q.dtype == _F64 else 1e-5
         out = np.empty(q.shape, dtype=q.dtype)
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            J = np.empty(shape + (3, 4), dtype=q.dtype)
+            raise_if_failed(_kinema.so3_from_quat_jac(q, out, J, bool(scalar_first)), shape, "from_quat")
+            R = cls._wrap(out)
+            return R, (J if side == "right" else R.as_matrix() @ J)
         raise_if_failed(_kinema.so3_from_quat(q, out, bool(normalize), bool(scalar_first), float(tol)),
                         shape, "from_quat")
         return cls._wrap(out)
+
+    def quaternion_jacobian(self) -> np.ndarray:
+        """d q / d δ of q ⊗ Exp(δ): ``(..., 4, 3)``, rows x, y, z, w (the Jacobian of as_quat).
+
+        >>> from kinema import SO3
+        >>> SO3.identity().quaternion_jacobian()
+        array([[ 0.5,  0. ,  0. ],
+               [ 0. ,  0.5,  0. ],
+               [ 0. ,  0. ,  0.5],
+               [-0. , -0. , -0. ]])
+        """
+        out = np.empty(self._p.shape[:-1] + (4, 3), dtype=self._p.dtype)
+        _kinema.so3_quaternion_jacobian(self._p, out)
+        return out
 
     @classmethod
     def from_xyzw(cls, quat: Any, **kwargs: Any) -> "SO3":
@@ -221,11 +244,12 @@ class SO3(LieGroup):
 
     # ---- Euler angles -------------------------------------------------------------------------
     @classmethod
-    def from_euler(cls, seq: str, angles: Any, degrees: bool = False) -> "SO3":
+    def from_euler(cls, seq: str, angles: Any, degrees: bool = False, *, jacobians: Any = False) -> Any:
         """From Euler angles: ``seq`` of 1 to 3 axes, upper case intrinsic, lower case extrinsic.
 
         ``angles`` has shape ``(..., len(seq))`` (a scalar for one axis; for one axis a 1-D array
-        of several angles is also accepted, as older SciPy did).
+        of several angles is also accepted, as older SciPy did). ``jacobians=True`` (3-axis
+        sequences) also returns d(R ⊕ δ)/d(angles) ``(..., 3, 3)``, the Euler-rate matrix E_B.
 
         >>> from kinema import SO3
         >>> SO3.from_euler("ZYX", [90, 0, 0], degrees=True).apply([1, 0, 0]).round(12)
@@ -254,14 +278,25 @@ class SO3(LieGroup):
             seq = pad
         shape = a.shape[:-1]
         out = np.empty(shape + (4,), dtype=a.dtype)
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            if n != 3:
+                raise ValueError("from_euler: jacobians need a 3-axis sequence")
+            J = np.empty(shape + (3, 3), dtype=a.dtype)
+            raise_if_failed(_kinema.so3_from_euler_jac(seq, a, out, J, _DEG if degrees else 1.0), shape, "from_euler")
+            R = cls._wrap(out)
+            return R, (J if side == "right" else R.as_matrix() @ J)
         raise_if_failed(_kinema.so3_from_euler(seq, a, out, _DEG if degrees else 1.0), shape, "from_euler")
         return cls._wrap(out)
 
-    def as_euler(self, seq: str, degrees: bool = False, *, suppress_warnings: bool = False) -> np.ndarray:
+    def as_euler(self, seq: str, degrees: bool = False, *, suppress_warnings: bool = False,
+                 jacobians: Any = False) -> Any:
         """Euler angles ``(..., 3)`` of a 3-axis sequence, in SciPy's ranges.
 
         At gimbal lock (middle angle within 1e-7 rad of its singular value) the third angle is set
         to 0 and a ``UserWarning`` is issued, unless ``suppress_warnings=True``.
+        ``jacobians=True`` also returns d(angles)/dδ ``(..., 3, 3)`` (E_B⁻¹); at gimbal lock that
+        inverse does not exist and a ValueError names the batch index.
 
         >>> from kinema import SO3
         >>> SO3.from_euler("zyx", [10, 20, 30], degrees=True).as_euler("zyx", degrees=True).round(9)
@@ -271,6 +306,12 @@ class SO3(LieGroup):
             raise ValueError(f"Expected 3 axes, got {seq!r}.")
         seq = _parse_seq(seq)
         out = np.empty(self._p.shape[:-1] + (3,), dtype=self._p.dtype)
+        side = _jacobian_side(jacobians)
+        if side is not None:
+            J = np.empty(self._p.shape[:-1] + (3, 3), dtype=self._p.dtype)
+            raise_if_failed(_kinema.so3_as_euler_jac(seq, self._p, out, J, 1.0 / _DEG if degrees else 1.0),
+                            self.shape, "as_euler")
+            return out, (J if side == "right" else J @ np.swapaxes(self.as_matrix(), -1, -2))
         locks, _first = _kinema.so3_as_euler(seq, self._p, out, 1.0 / _DEG if degrees else 1.0)
         if locks and not suppress_warnings:
             warnings.warn(

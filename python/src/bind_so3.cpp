@@ -209,9 +209,75 @@ struct SO3Ops {
   }
 };
 
+// Jacobians of the representation conversions (right perturbation of the rotation).
+template <class S>
+struct SO3ConversionJacobians {
+  using G = SO3<S>;
+  using Q = Eigen::Quaternion<S>;
+  using V3 = Eigen::Matrix<S, 3, 1>;
+  using M3 = Eigen::Matrix<S, 3, 3>;
+
+  // R(angles) with J = d(R ⊕ δ)/d(angles) = E_B (× scale for degrees).
+  static CheckResult from_euler(const std::string& seq, In<S> angles, Out<S> out, Out<S> jac, double scale) {
+    const EulerSequence sequence(seq);
+    const Src<S> A = src(angles, 3);
+    const Dst<S> O = dst(out, 4), J = dst(jac, 9);
+    check_count(A, O.n), check_outputs<S>(O.n, {&J});
+    return run_checked(O, [&](S* o, const S* a) {
+      const std::size_t i = static_cast<std::size_t>((o - O.p) / 4);
+      M3 Jm;
+      const G R = G::from_euler(sequence, V3(VectorView<S, 3>(a)) * S(scale), &Jm);
+      VectorOut<S, 4>{o} = R.storage();
+      MatrixOut<S, 3, 3>{J.at(i)} = Jm * S(scale);
+    }, A);
+  }
+  // angles(R) with J = d(angles)/dδ (× scale); gimbal lock is an error (no inverse exists).
+  static CheckResult as_euler(const std::string& seq, In<S> q, Out<S> out, Out<S> jac, double scale) {
+    const EulerSequence sequence(seq);
+    const Src<S> Qs = src(q, 4);
+    const Dst<S> O = dst(out, 3), J = dst(jac, 9);
+    check_count(Qs, O.n), check_outputs<S>(O.n, {&J});
+    return run_checked(O, [&](S* o, const S* p) {
+      const std::size_t i = static_cast<std::size_t>((o - O.p) / 3);
+      M3 Jm;
+      bool lock = false;
+      const V3 a = G::from_storage_unchecked(VectorView<S, 4>(p)).to_euler(sequence, &lock, &Jm);
+      VectorOut<S, 3>{o} = a * S(scale);
+      MatrixOut<S, 3, 3>{J.at(i)} = Jm * S(scale);
+    }, Qs);
+  }
+  // R(q) normalised, with J = dδ/dq (3×4, columns in the input order).
+  static CheckResult from_quat(In<S> q, Out<S> out, Out<S> jac, bool scalar_first) {
+    const Src<S> Qs = src(q, 4);
+    const Dst<S> O = dst(out, 4), J = dst(jac, 12);
+    check_count(Qs, O.n), check_outputs<S>(O.n, {&J});
+    return run_checked(O, [&](S* o, const S* p) {
+      const std::size_t i = static_cast<std::size_t>((o - O.p) / 4);
+      const Q in = scalar_first ? Q(p[0], p[1], p[2], p[3]) : Q(p[3], p[0], p[1], p[2]);
+      Eigen::Matrix<S, 3, 4> Jm;  // columns x, y, z, w
+      const G R = G::from_quaternion_normalized(in, &Jm);
+      VectorOut<S, 4>{o} = R.storage();
+      Eigen::Matrix<S, 3, 4> Jo = Jm;
+      if (scalar_first) Jo << Jm.col(3), Jm.col(0), Jm.col(1), Jm.col(2);
+      MatrixOut<S, 3, 4>{J.at(i)} = Jo;
+    }, Qs);
+  }
+  // d q / d δ of q ⊗ Exp(δ) (4×3, rows x, y, z, w).
+  static void quaternion_jacobian(In<S> q, Out<S> out) {
+    run(dst(out, 12),
+        [](S* o, const S* p) { MatrixOut<S, 4, 3>{o} = G::from_storage_unchecked(VectorView<S, 4>(p)).quaternion_jacobian(); },
+        src(q, 4));
+  }
+};
+
 template <class S>
 void bind_so3_scalar(nb::module_& m) {
   using O = SO3Ops<S>;
+  using CJ = SO3ConversionJacobians<S>;
+  m.def("so3_from_euler_jac", &CJ::from_euler, "seq"_a, "angles"_a, "out"_a, "jac"_a, "scale"_a);
+  m.def("so3_as_euler_jac", &CJ::as_euler, "seq"_a, "q"_a, "out"_a, "jac"_a, "scale"_a);
+  m.def("so3_from_quat_jac", &CJ::from_quat, "q"_a, "out"_a, "jac"_a, "scalar_first"_a);
+  m.def("so3_quaternion_jacobian", &CJ::quaternion_jacobian, "q"_a, "out"_a);
   m.def("so3_from_quat", &O::from_quat, "q"_a, "out"_a, "normalize"_a, "scalar_first"_a, "tol"_a);
   m.def("so3_as_quat", &O::as_quat, "q"_a, "out"_a, "canonical"_a, "scalar_first"_a);
   m.def("so3_from_matrix", &O::from_matrix, "m"_a, "out"_a, "project"_a, "tol"_a);

@@ -101,3 +101,30 @@ def test_exp_jacobians_closed_forms(G, rng):
     np.testing.assert_allclose(Jl, G.exp(tau).Adjoint() @ Jr, atol=1e-10)
     np.testing.assert_allclose(G.exp(tau, jacobians=True)[1], Jr, atol=0)
     assert G.right_jacobian(np.float32(tau)).dtype == np.float32
+
+
+@pytest.mark.parametrize("seq", ["ZYX", "xyz", "ZXZ", "yzy"])
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_conversion_jacobians(seq, side, rng):
+    a = rng.uniform(-1, 1, size=(5, 3)) + np.array([0, 1.2 if seq[0].lower() == seq[2].lower() else 0, 0])
+    R, J = SO3.from_euler(seq, a, jacobians=side)
+    np.testing.assert_allclose(J, numeric(lambda x: SO3.from_euler(seq, x), a, 3, side, "vector"), atol=1e-7)
+    ang, J = R.as_euler(seq, jacobians=side)
+    np.testing.assert_allclose(ang, R.as_euler(seq), atol=0)
+    np.testing.assert_allclose(J, numeric(lambda r: r.as_euler(seq), R, 3, side, "group"), atol=1e-6)
+    Rd, Jd = SO3.from_euler(seq, np.rad2deg(a), degrees=True, jacobians=side)
+    np.testing.assert_allclose(Jd, J * 0 + SO3.from_euler(seq, a, jacobians=side)[1] * np.pi / 180, atol=1e-12)
+    with pytest.raises(ValueError, match="batch index 1"):
+        SO3.from_euler(seq, [[0.1, 0.2, 0.3], [0.1, 0.0 if seq[0].lower() == seq[2].lower() else np.pi / 2, 0.3]]).as_euler(
+            seq, jacobians=True)
+
+
+@pytest.mark.parametrize("scalar_first", [False, True])
+def test_quaternion_jacobians(scalar_first, rng):
+    q = rng.normal(size=(5, 4)) * 2
+    R, J = SO3.from_quat(q, scalar_first=scalar_first, jacobians=True)
+    np.testing.assert_allclose(J, numeric(lambda x: SO3.from_quat(x, scalar_first=scalar_first), q, 4, "right", "vector"),
+                               atol=1e-7)
+    Jq = R.quaternion_jacobian()
+    num = numeric(lambda r: r.as_quat(), R, 3, "right", "group")
+    np.testing.assert_allclose(Jq, num, atol=1e-7)
