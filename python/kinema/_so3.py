@@ -120,11 +120,11 @@ class SO3(LieGroup):
         """d q / d δ of q ⊗ Exp(δ): ``(..., 4, 3)``, rows x, y, z, w (the Jacobian of as_quat).
 
         >>> from kinema import SO3
-        >>> SO3.identity().quaternion_jacobian()
-        array([[ 0.5,  0. ,  0. ],
-               [ 0. ,  0.5,  0. ],
-               [ 0. ,  0. ,  0.5],
-               [-0. , -0. , -0. ]])
+        >>> SO3.identity().quaternion_jacobian() + 0.0
+        array([[0.5, 0. , 0. ],
+               [0. , 0.5, 0. ],
+               [0. , 0. , 0.5],
+               [0. , 0. , 0. ]])
         """
         out = np.empty(self._p.shape[:-1] + (4, 3), dtype=self._p.dtype)
         _kinema.so3_quaternion_jacobian(self._p, out)
