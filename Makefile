@@ -32,6 +32,7 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	@$(MAKE) --no-print-directory test-python
+	@$(MAKE) --no-print-directory test-asan fuzz-smoke
 
 # ---- Python package (pyproject.toml, python/, tests/python/) ------------------------------------
 # `make test-python` creates or refreshes .venv, installs the package with its test extra (an
@@ -89,3 +90,45 @@ demo: configure
 
 clean:
 	rm -rf $(BUILD) build-py
+
+# ---- Reliability (issue 8): sanitizers and fuzzing (fuzz/, tests/cpp/test_bad_input.cpp) -------
+# `make test-asan`: the C++ test suite built at -O1 with AddressSanitizer + UndefinedBehavior-
+# Sanitizer (any report fails) in build-asan/, tests and library only. `make fuzz` builds the
+# libFuzzer targets (clang) in build-fuzz/; `make fuzz-smoke` runs each for FUZZ_SMOKE_S seconds
+# (both run by `make test`); `make fuzz-long` runs each for FUZZ_LONG_RUNS executions at low
+# priority (fuzz/README.md).
+APT_PKGS       += clang-14 libclang-rt-14-dev
+ASAN_BUILD     ?= build-asan
+FUZZ_BUILD     ?= build-fuzz
+FUZZ_TARGETS   := g2o tum kitti euroc
+FUZZ_SMOKE_S   ?= 30
+FUZZ_LONG_RUNS ?= 10000000
+FUZZ_PARALLEL  ?= 2
+SAN_FLAGS      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+# Not run under the sanitizers: the install test (a CMake install and a consumer build) and the
+# compile-fail tests (they run the compiler, not kinema code).
+ASAN_CTEST_EXCLUDE ?= ^(install_and_consume|compile_fail\..*)$$
+
+.PHONY: test-asan fuzz fuzz-smoke fuzz-long
+
+$(ASAN_BUILD)/build.ninja:
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Asan -DCMAKE_CXX_FLAGS_ASAN="-O1 -g0 $(SAN_FLAGS)" \
+	  -DCMAKE_EXE_LINKER_FLAGS_ASAN="$(SAN_FLAGS)" -DKINEMA_BUILD_EXAMPLES=OFF -DKINEMA_BUILD_APPS=OFF \
+	  -DKINEMA_BUILD_BENCHMARKS=OFF
+
+test-asan: deps $(ASAN_BUILD)/build.ninja
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -E '$(ASAN_CTEST_EXCLUDE)'
+
+$(FUZZ_BUILD)/build.ninja:
+	cmake -S fuzz -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_COMPILER=clang++-14
+
+fuzz: deps $(FUZZ_BUILD)/build.ninja
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+
+fuzz-smoke: fuzz
+	@printf '%s\n' $(FUZZ_TARGETS) | xargs -P $(FUZZ_PARALLEL) -I{} fuzz/run.sh $(FUZZ_BUILD) {} -max_total_time=$(FUZZ_SMOKE_S)
+
+fuzz-long: fuzz
+	@printf '%s\n' $(FUZZ_TARGETS) | xargs -P $(FUZZ_PARALLEL) -I{} nice -n 19 fuzz/run.sh $(FUZZ_BUILD) {} -runs=$(FUZZ_LONG_RUNS)

@@ -73,6 +73,7 @@ endif()
 # at every public entry point.
 kinema_add_test(test_trajectory_io test_trajectory_io.cpp)
 target_compile_definitions(test_trajectory_io PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+kinema_add_test(test_bad_input test_bad_input.cpp)
 
 # The `kinema pgo` program (built when Ceres and CLI11 are found).
 if(TARGET kinema_cli)
