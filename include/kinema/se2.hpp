@@ -8,6 +8,7 @@
 
 #include "kinema/core/errors.hpp"
 #include "kinema/core/lie_group_base.hpp"
+#include "kinema/core/rigid_transform_base.hpp"
 #include "kinema/core/series.hpp"
 #include "kinema/so2.hpp"
 
@@ -24,18 +25,21 @@ struct LieGroupTraits<SE2<Scalar_>> {
   static constexpr int MatrixDim = 3;
   static constexpr bool has_translation = true;
   using Storage = Eigen::Matrix<Scalar, 4, 1>;  // tx ty cos sin
+  using Rotation = SO2<Scalar>;
+  static constexpr const char* name = "SE2";
   template <class NewScalar>
   using Rebind = SE2<NewScalar>;
 };
 
 template <class Scalar_>
-class SE2 : public LieGroupBase<SE2<Scalar_>> {
-  using Base = LieGroupBase<SE2<Scalar_>>;
+class SE2 : public RigidTransformBase<SE2<Scalar_>> {
+  using Base = RigidTransformBase<SE2<Scalar_>>;
 
  public:
   using Scalar = Scalar_;
   using Real = real_t<Scalar>;
   KINEMA_INHERIT_GROUP_API(Base);
+  using Base::Base;  // SE2(rotation, translation)
   using Tangent = typename Base::Tangent;
   using Jacobian = typename Base::Jacobian;
   using Point = typename Base::Point;
@@ -46,69 +50,14 @@ class SE2 : public LieGroupBase<SE2<Scalar_>> {
   using Rotation = SO2<Scalar>;
   using Storage = typename LieGroupTraits<SE2>::Storage;
 
-  SE2() : t_(Vector2::Zero()) {}
-  SE2(const Rotation& R, const Vector2& t) : t_(t), R_(R) {}
+  SE2() = default;
   // (x, y, θ): the pose of g2o's VERTEX_SE2 and EDGE_SE2 lines.
   static SE2 from_xytheta(const Scalar& x, const Scalar& y, const Scalar& theta) {
     return SE2(Rotation::from_angle(theta), Vector2(x, y));
   }
-  static SE2 identity() { return SE2(); }
 
-  static SE2 from_matrix(const Matrix3& M, const Real& tol = constants<Scalar>::orthonormality_tolerance) {
-    if (!all_finite(M)) detail::fail("SE2::from_matrix: matrix has a non-finite entry (NaN or Inf)");
-    const Real last = value_of((M.row(2) - Eigen::Matrix<Scalar, 1, 3>(Scalar(0), Scalar(0), Scalar(1))).cwiseAbs().maxCoeff());
-    if (last > tol) detail::fail("SE2::from_matrix: last row is (", M.row(2), "), expected (0 0 1)");
-    const std::string err = rotation_matrix_error(M.template topLeftCorner<2, 2>(), tol);
-    if (!err.empty()) detail::fail("SE2::from_matrix: rotation block: ", err);
-    return from_matrix_unchecked(M);
-  }
-  static SE2 from_matrix_unchecked(const Matrix3& M) {
-    return SE2(Rotation::from_matrix_unchecked(M.template topLeftCorner<2, 2>()), M.template topRightCorner<2, 1>());
-  }
-  static SE2 from_isometry(const Eigen::Transform<Scalar, 2, Eigen::Isometry>& T,
-                           const Real& tol = constants<Scalar>::orthonormality_tolerance) {
-    return from_matrix(T.matrix(), tol);
-  }
-  // Rotation uniform on SO(2); translation ~ N(0, σ² I).
-  template <class Generator>
-  static SE2 random(Generator& gen, const Real& translation_stddev = Real(1)) {
-    std::normal_distribution<Real> normal(Real(0), translation_stddev);
-    const Rotation R = Rotation::random(gen);
-    const Eigen::Matrix<Real, 2, 1> t(normal(gen), normal(gen));
-    return SE2(R, t.template cast<Scalar>());
-  }
-  // Rotation uniform on SO(2); translation drawn by the caller's sampler: Vector2 sampler(gen).
-  template <class Generator, class TranslationSampler,
-            std::enable_if_t<std::is_invocable_v<TranslationSampler&, Generator&>, int> = 0>
-  static SE2 random(Generator& gen, TranslationSampler&& sample_translation) {
-    const Rotation R = Rotation::random(gen);
-    return SE2(R, Vector2(sample_translation(gen)));
-  }
-
-  const Rotation& rotation() const { return R_; }
-  Rotation& rotation() { return R_; }
-  const Vector2& translation() const { return t_; }
-  Vector2& translation() { return t_; }
   Scalar angle() const { return R_.angle(); }
-  Matrix2 rotation_matrix() const { return R_.matrix(); }
-  Matrix3 matrix() const {
-    Matrix3 M = Matrix3::Identity();
-    M.template topLeftCorner<2, 2>() = R_.matrix();
-    M.template topRightCorner<2, 1>() = t_;
-    return M;
-  }
-  Eigen::Transform<Scalar, 2, Eigen::Isometry> to_isometry() const {
-    Eigen::Transform<Scalar, 2, Eigen::Isometry> T;
-    T.matrix() = matrix();
-    return T;
-  }
 
-  SE2 inverse() const {
-    const Rotation Ri = R_.inverse();
-    return SE2(Ri, -(Ri * t_));
-  }
-  SE2 compose(const SE2& o) const { return SE2(R_ * o.R_, t_ + R_ * o.t_); }
-  Point act(const Point& p) const { return R_ * p + t_; }
   // T·p with J_T = [R  R·(−p_y, p_x)] (2×3) and J_p = R (Solà et al. 2018, App. C).
   Point act(const Point& p, Eigen::Matrix<Scalar, 2, 3>* J_T, Matrix2* J_p = nullptr) const {
     const Matrix2 R = R_.matrix();
@@ -193,8 +142,8 @@ class SE2 : public LieGroupBase<SE2<Scalar_>> {
   }
 
  private:
-  Vector2 t_;
-  Rotation R_;
+  using Base::R_;
+  using Base::t_;
 };
 
 using SE2d = SE2<double>;

@@ -10,6 +10,7 @@
 
 #include "kinema/core/errors.hpp"
 #include "kinema/core/lie_group_base.hpp"
+#include "kinema/core/rigid_transform_base.hpp"
 #include "kinema/core/series.hpp"
 #include "kinema/so3.hpp"
 
@@ -26,18 +27,21 @@ struct LieGroupTraits<SE3<Scalar_>> {
   static constexpr int MatrixDim = 4;
   static constexpr bool has_translation = true;
   using Storage = Eigen::Matrix<Scalar, 7, 1>;  // tx ty tz qx qy qz qw
+  using Rotation = SO3<Scalar>;
+  static constexpr const char* name = "SE3";
   template <class NewScalar>
   using Rebind = SE3<NewScalar>;
 };
 
 template <class Scalar_>
-class SE3 : public LieGroupBase<SE3<Scalar_>> {
-  using Base = LieGroupBase<SE3<Scalar_>>;
+class SE3 : public RigidTransformBase<SE3<Scalar_>> {
+  using Base = RigidTransformBase<SE3<Scalar_>>;
 
  public:
   using Scalar = Scalar_;
   using Real = real_t<Scalar>;
   KINEMA_INHERIT_GROUP_API(Base);
+  using Base::Base;  // SE3(rotation, translation)
   using Tangent = typename Base::Tangent;
   using Jacobian = typename Base::Jacobian;
   using Point = typename Base::Point;
@@ -49,83 +53,23 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
   using Storage = typename LieGroupTraits<SE3>::Storage;
   using Parameters = Storage;
 
-  SE3() : t_(Vector3::Zero()) {}
-  SE3(const Rotation& R, const Vector3& t) : t_(t), R_(R) {}
-  static SE3 identity() { return SE3(); }
+  SE3() = default;
 
-  // ---- construction ------------------------------------------------------------------------
-  // Checked: last row (0 0 0 1) within tol and a valid rotation block; the message says which.
-  static SE3 from_matrix(const Matrix4& M, const Real& tol = constants<Scalar>::orthonormality_tolerance) {
-    if (!all_finite(M)) detail::fail("SE3::from_matrix: matrix has a non-finite entry (NaN or Inf)");
-    using std::abs;
-    const Real last = value_of((M.row(3) - Eigen::Matrix<Scalar, 1, 4>(Scalar(0), Scalar(0), Scalar(0), Scalar(1)))
-                                   .cwiseAbs()
-                                   .maxCoeff());
-    if (last > tol)
-      detail::fail("SE3::from_matrix: last row is (", M.row(3), "), expected (0 0 0 1)");
-    const std::string err = rotation_matrix_error(M.template topLeftCorner<3, 3>(), tol);
-    if (!err.empty()) detail::fail("SE3::from_matrix: rotation block: ", err);
-    return from_matrix_unchecked(M);
-  }
-  static SE3 from_matrix_unchecked(const Matrix4& M) {
-    return SE3(Rotation::from_matrix_unchecked(M.template topLeftCorner<3, 3>()), M.template topRightCorner<3, 1>());
-  }
+  // ---- construction (from_matrix, from_isometry, random: RigidTransformBase) --------------
   // (tx, ty, tz, qx, qy, qz, qw), quaternion norm checked like SO3::from_quaternion.
   static SE3 from_parameters(const Parameters& p, const Real& tol = constants<Scalar>::quaternion_norm_tolerance) {
     if (!all_finite(p)) detail::fail("SE3::from_parameters: non-finite entry in ", p.transpose(), " (tx ty tz qx qy qz qw)");
     return SE3(Rotation::from_xyzw(p.template tail<4>(), tol), p.template head<3>());
   }
   static SE3 from_parameters_unchecked(const Parameters& p) { return from_storage_unchecked(p); }
-  static SE3 from_isometry(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T,
-                           const Real& tol = constants<Scalar>::orthonormality_tolerance) {
-    return from_matrix(T.matrix(), tol);
-  }
-  // Rotation uniform on SO(3); translation ~ N(0, σ² I).
-  template <class Generator>
-  static SE3 random(Generator& gen, const Real& translation_stddev = Real(1)) {
-    std::normal_distribution<Real> normal(Real(0), translation_stddev);
-    const Rotation R = Rotation::random(gen);
-    const Eigen::Matrix<Real, 3, 1> t(normal(gen), normal(gen), normal(gen));
-    return SE3(R, t.template cast<Scalar>());
-  }
-  // Rotation uniform on SO(3); translation drawn by the caller's sampler: Vector3 sampler(gen).
-  template <class Generator, class TranslationSampler,
-            std::enable_if_t<std::is_invocable_v<TranslationSampler&, Generator&>, int> = 0>
-  static SE3 random(Generator& gen, TranslationSampler&& sample_translation) {
-    const Rotation R = Rotation::random(gen);
-    return SE3(R, Vector3(sample_translation(gen)));
-  }
 
-  // ---- access ------------------------------------------------------------------------------
-  const Rotation& rotation() const { return R_; }
-  Rotation& rotation() { return R_; }
-  const Vector3& translation() const { return t_; }
-  Vector3& translation() { return t_; }
-  Matrix3 rotation_matrix() const { return R_.matrix(); }
-  Matrix4 matrix() const {
-    Matrix4 M = Matrix4::Identity();
-    M.template topLeftCorner<3, 3>() = R_.matrix();
-    M.template topRightCorner<3, 1>() = t_;
-    return M;
-  }
-  Eigen::Transform<Scalar, 3, Eigen::Isometry> to_isometry() const {
-    Eigen::Transform<Scalar, 3, Eigen::Isometry> T;
-    T.matrix() = matrix();
-    return T;
-  }
   Parameters parameters() const {
     Parameters p;
     p << t_, R_.xyzw();
     return p;
   }
 
-  // ---- group -------------------------------------------------------------------------------
-  SE3 inverse() const {
-    const Rotation Ri = R_.inverse();
-    return SE3(Ri, -(Ri * t_));
-  }
-  SE3 compose(const SE3& o) const { return SE3(R_ * o.R_, t_ + R_ * o.t_); }
-  Point act(const Point& p) const { return R_ * p + t_; }
+  // ---- group (inverse, compose, act: RigidTransformBase) -----------------------------------
   // T·p with J_T = [R  −R·hat(p)] (3×6, τ = (ρ, θ)) and J_p = R (Solà et al. 2018, App. D).
   Point act(const Point& p, Eigen::Matrix<Scalar, 3, 6>* J_T, Matrix3* J_p = nullptr) const {
     const Matrix3 R = R_.matrix();
@@ -258,8 +202,8 @@ class SE3 : public LieGroupBase<SE3<Scalar_>> {
   }
 
  private:
-  Vector3 t_;
-  Rotation R_;
+  using Base::R_;
+  using Base::t_;
 };
 
 using SE3d = SE3<double>;

@@ -82,10 +82,13 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
     if (!all_finite(q.coeffs()))
       detail::fail("from_quaternion_normalized: quaternion has a non-finite entry: ",
                    q.coeffs().transpose(), " (x y z w)");
-    const Scalar n = q.coeffs().norm();
-    if (!(value_of(n) > std::numeric_limits<Real>::min() * Real(1e6)))
+    // Scale by the largest |coefficient| first, so that neither huge (1e200) nor tiny (1e-300)
+    // quaternions overflow or underflow in the norm.
+    const Scalar m = q.coeffs().cwiseAbs().maxCoeff();
+    if (!(value_of(m) > Real(0)))
       detail::fail("from_quaternion_normalized: quaternion has zero norm, it is not a rotation");
-    return SO3(QuaternionType(q.coeffs() / n));
+    const Vector4 scaled = q.coeffs() / m;
+    return SO3(QuaternionType(scaled / scaled.norm()));
   }
   // No check: q must be a unit quaternion.
   static SO3 from_quaternion_unchecked(const QuaternionType& q) { return SO3(q); }

@@ -6,24 +6,10 @@
 
 using namespace kinema;
 using kinema::test::kPi;
+using kinema::test::all_sequences;
 using kinema::test::max_abs_diff;
 
 namespace {
-
-std::vector<std::string> all_sequences() {
-  std::vector<std::string> out;
-  const std::string axes = "xyz";
-  for (char a : axes)
-    for (char b : axes)
-      for (char c : axes)
-        if (a != b && b != c) {
-          std::string s{a, b, c};
-          out.push_back(s);
-          for (char& ch : s) ch = static_cast<char>(ch - 'a' + 'A');
-          out.push_back(s);
-        }
-  return out;
-}
 
 // Elementary active rotation matrix about coordinate axis k, written out (no quaternions).
 Eigen::Matrix3d elementary(int k, double a) {

@@ -32,6 +32,22 @@ inline std::vector<double> special_angles() {
   return {0.0, 1e-12, 1e-8, 1e-6, 1e-4, 0.1, 1.0, kPi / 2, kPi - 1e-4, kPi - 1e-8, kPi};
 }
 
+// The 12 Euler sequences, each in extrinsic (lower case) and intrinsic (upper case) form.
+inline std::vector<std::string> all_sequences() {
+  std::vector<std::string> out;
+  const std::string axes = "xyz";
+  for (char a : axes)
+    for (char b : axes)
+      for (char c : axes)
+        if (a != b && b != c) {
+          std::string s{a, b, c};
+          out.push_back(s);
+          for (char& ch : s) ch = static_cast<char>(ch - 'a' + 'A');
+          out.push_back(s);
+        }
+  return out;
+}
+
 inline std::mt19937_64 make_rng(std::uint64_t salt = 0) { return std::mt19937_64(20261213ULL + salt); }
 
 template <class S>
