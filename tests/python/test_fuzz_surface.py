@@ -114,7 +114,25 @@ def _driver(target: str, examples: int) -> int:
                         st.complex_numbers(max_magnitude=1e3))
     nested = st.recursive(scalars, lambda c: st.lists(c, max_size=4), max_leaves=12)
     any_arg = st.one_of(arrays(), arrays(), arrays(), elements, scalars, nested)
-    kw_values = st.one_of(st.booleans(), st.sampled_from(["left", "right", "both", None, 1e300, np.nan, -1.0, 0, 2, "x"]),
+    # Arguments that get past the shape and dtype checks into the C++ kernels: the natural
+    # trailing shapes of the group under test, leading shapes that broadcast with the drawn self,
+    # mostly ordinary numbers with some special values; and elements of the same group.
+    natural = {"SO3": [(4,), (3,), (3, 3), (4,), (3,)], "SE3": [(7,), (3,), (6,), (4, 4), (3, 3), (7,), (3,)],
+               "SO2": [(2,), (), (1,), (2, 2), (2,)], "SE2": [(3,), (2,), (4,), (3, 3), (3,), (2,)],
+               "Slerp": [(), (1,), (3,)], "module": [(), (1,)]}[target]
+    good_elems = st.one_of(st.floats(-10, 10), st.floats(-10, 10), st.floats(-10, 10), st.sampled_from(specials))
+
+    @st.composite
+    def good_arrays(draw):
+        dt = draw(st.sampled_from([np.float64, np.float64, np.float32, np.int64, np.bool_]))
+        shape = draw(st.sampled_from([(), (3,), (), (1,), (2, 3), (0,)])) + draw(st.sampled_from(natural))
+        return draw(hnp.arrays(np.float64, shape, elements=good_elems, fill=st.nothing())).astype(dt)
+
+    same_group = (st.builds(element, st.just(groups[target]), st.sampled_from([(), (), (1,), (3,), (2, 3), (0,)]),
+                            st.sampled_from(["valid", "valid", "nan", "float32", "huge"]))
+                  if target in groups else st.nothing())
+    any_arg = st.one_of(good_arrays(), good_arrays(), good_arrays(), same_group, same_group, any_arg)
+    kw_values = st.one_of(st.booleans(), st.booleans(), st.none(), st.sampled_from(["left", "right", "both", None, 1e300, np.nan, -1.0, 0, 2, "x"]),
                           arrays())
 
     # Findings reported to the owner of the Python package (issue 8), not yet fixed there: such a
@@ -221,10 +239,12 @@ def _driver(target: str, examples: int) -> int:
                 return
             req, most, kws = params_of(fn)
             n = data.draw(st.integers(req, max(req, min(most, 4))))
-            args = [data.draw(any_arg) for _ in range(n)]
+            # Half of the arguments from the strategies that reach the C++ kernels (chosen by an
+            # explicit draw: hypothesis's one_of alone rarely gets there).
+            args = [data.draw(good_arrays() if data.draw(st.integers(0, 3)) < 2 else any_arg) for _ in range(n)]
             kwargs = {}
             for k in kws:
-                if data.draw(st.integers(0, 3)) == 0:
+                if data.draw(st.integers(0, 7)) == 0:
                     kwargs[k] = data.draw(kw_values)
             call(label, fn, args, kwargs)
 
