@@ -146,7 +146,8 @@ def _driver(target: str, examples: int) -> int:
         "SO3.approx_equal": "AttributeError",      # a non-SO3 `other`: AttributeError, not TypeError
         **{f"LieGroup.{n}": "AttributeError" for n in [
             "adjoint", "exp", "hat", "identity", "left_jacobian", "left_jacobian_inverse", "lie_bracket",
-            "right_jacobian", "right_jacobian_inverse", "generators"]},                        # the abstract base's classmethods
+            "right_jacobian", "right_jacobian_inverse", "generators", "vee"]},
+        "kinema.set_num_threads": "OverflowError",  # set_num_threads(inf): int(inf), not ValueError                        # the abstract base's classmethods
     }
     counts = collections.Counter()
     failures = []
