@@ -307,7 +307,7 @@ def _driver(target: str, examples: int) -> int:
     tried = {label for (label, _o) in counts}
     for label in sorted(set(known) - set(known_seen)):
         if label in tried or any(label == c for c in tried):
-            print(f"known finding no longer occurs, remove it from the list: {label}")
+            print(f"known finding not triggered in this run (fixed, or not reached): {label}")
     for label, tb in failures:
         print(f"FAILURE in {label}:\n{tb}")
     print(f"{target}: {total} calls over {len(per)} callables, {len(failures)} failing callables", flush=True)
