@@ -35,7 +35,9 @@ def set_num_threads(n: int) -> None:
     4
     >>> kinema.set_num_threads(1)
     """
-    _kinema.set_num_threads(int(n))
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValueError(f"set_num_threads: expected a positive integer, got {n!r}")
+    _kinema.set_num_threads(int(min(n, 1024)))
 
 
 def get_num_threads() -> int:
@@ -170,6 +172,10 @@ def call_kernel(name: str, kernel: Any, operands: Sequence[Tuple[np.ndarray, int
     return outs
 
 
+def _abstract_kernel(*_args: Any, **_kwargs: Any) -> None:
+    raise TypeError("LieGroup is the abstract base class; use SO2, SE2, SO3 or SE3")
+
+
 # ---- the base class -------------------------------------------------------------------------------
 class LieGroup:
     """A batch of elements of a matrix Lie group (base class of SO2, SE2, SO3, SE3).
@@ -202,6 +208,25 @@ class LieGroup:
             cls._k_exp_jacobian = staticmethod(getattr(_kinema, f"{cls._prefix}_exp_jacobian"))
 
     # ---- construction -------------------------------------------------------------------------
+    def __init__(self, parameters: Any = None) -> None:
+        """The identity (no argument) or the elements of a parameter array ``(..., P)``, checked
+        and normalised as the group's ``from_parameters``.
+
+        >>> from kinema import SE3
+        >>> SE3().parameters()
+        array([0., 0., 0., 0., 0., 0., 1.])
+        """
+        if not self._prefix:
+            raise TypeError("LieGroup is the abstract base class; use SO2, SE2, SO3 or SE3")
+        if parameters is None:
+            self._p = type(self).identity()._p
+        else:
+            self._p = type(self)._from_parameters_checked(parameters)._p
+
+    @classmethod
+    def _from_parameters_checked(cls: type[G], params: Any) -> G:
+        return cls.from_parameters(params)  # type: ignore[attr-defined]
+
     @classmethod
     def _wrap(cls: type[G], params: np.ndarray) -> G:
         obj = object.__new__(cls)
@@ -838,3 +863,10 @@ class LieGroup:
         out = np.empty(shape + (cls._P,), dtype=m.dtype)
         raise_if_failed(cls._k_from_matrix_strict(m, out, float(tol)), shape, name)
         return cls._wrap(out)
+
+
+# The base class has no kernels of its own: calling its API directly is a TypeError.
+for _op in ("compose", "inverse", "between", "act", "exp", "log", "plus", "lplus", "minus", "lminus",
+            "interpolate", "matrix", "Adjoint", "adjoint", "hat", "vee", "from_matrix_strict", "exp_jacobian"):
+    setattr(LieGroup, "_k_" + _op, staticmethod(_abstract_kernel))
+    setattr(LieGroup, "_kj_" + _op, staticmethod(_abstract_kernel))

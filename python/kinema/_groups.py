@@ -134,6 +134,8 @@ class SE3(LieGroup):
         >>> SE3.from_rotation(SO3.identity()).parameters()
         array([0., 0., 0., 0., 0., 0., 1.])
         """
+        if not isinstance(rotation, SO3):
+            raise TypeError(f"SE3.from_rotation: expected an SO3, got {type(rotation).__name__}")
         return cls.from_components(np.zeros(rotation.shape + (3,), dtype=rotation.dtype), rotation)
 
     @classmethod
@@ -241,6 +243,10 @@ class SO2(LieGroup):
 
     __slots__ = ()
     _prefix = "so2"
+
+    @classmethod
+    def _from_parameters_checked(cls, params: Any) -> "SO2":
+        return cls.from_complex(params)
     _P, _DoF, _Dim, _M = 2, 1, 2, 2
     _param_names = "cos, sin"
 

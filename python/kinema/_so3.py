@@ -389,6 +389,8 @@ class SO3(LieGroup):
         >>> bool(SO3.identity().approx_equal(SO3.from_rotvec([0, 0, 1e-9])))
         True
         """
+        if not isinstance(other, SO3):
+            raise TypeError(f"approx_equal: expected an SO3, got {type(other).__name__}")
         if atol is None:
             if degrees:
                 warnings.warn("atol must be set to use the degrees flag, defaulting to 1e-8 radians.",
