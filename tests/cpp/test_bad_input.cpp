@@ -322,7 +322,8 @@ TEST(BadInputZeroAxis, AxisAngleAndZeroQuaternion) {
   expect_error([] { SO3d::from_axis_angle(Eigen::Vector3d(0, 0, 2), 0.5); }, {"unit vector", "norm is 2"});
   expect_error([] { SO3d::from_axis_angle(Eigen::Vector3d(1e-320, 0, 0), 0.5); }, {"unit vector"});
   expect_error([] { SO3d::from_quaternion_normalized(Eigen::Quaterniond(0, 0, 0, 0)); }, {"zero norm"});
-  expect_error([] { SO3d::from_quaternion_normalized(Eigen::Quaterniond(1e-320, 0, 0, 0)); }, {"zero norm"});
+  // A subnormal but non-zero quaternion still has a direction: it normalises (as SciPy's from_quat).
+  EXPECT_TRUE(SO3d::from_quaternion_normalized(Eigen::Quaterniond(1e-320, 0, 0, 0)).is_approx(SO3d(), 0.0));
   // The zero rotation vector is the identity (not an error), and its axis is reported as x.
   EXPECT_TRUE(SO3d::from_rotation_vector(Eigen::Vector3d::Zero()).is_approx(SO3d()));
   EXPECT_EQ(SO3d().to_axis_angle().axis, Eigen::Vector3d::UnitX());
