@@ -49,6 +49,11 @@ def _driver(target: str, examples: int) -> int:
 
     import kinema
 
+    import resource
+
+    # Sizes drawn at random (identity(2**31), random(shape=...)) must fail with an error, not
+    # take the machine's memory: cap the address space of this driver process at 8 GiB.
+    resource.setrlimit(resource.RLIMIT_AS, (8 << 30, 8 << 30))
     warnings.simplefilter("ignore")
     np.seterr(all="ignore")
     groups = {"SO3": kinema.SO3, "SE3": kinema.SE3, "SO2": kinema.SO2, "SE2": kinema.SE2}
@@ -147,7 +152,8 @@ def _driver(target: str, examples: int) -> int:
         **{f"LieGroup.{n}": "AttributeError" for n in [
             "adjoint", "exp", "hat", "identity", "left_jacobian", "left_jacobian_inverse", "lie_bracket",
             "right_jacobian", "right_jacobian_inverse", "generators", "vee"]},
-        "kinema.set_num_threads": "OverflowError",  # set_num_threads(inf): int(inf), not ValueError                        # the abstract base's classmethods
+        "kinema.set_num_threads": "OverflowError",  # set_num_threads(inf): int(inf), not ValueError
+        **{f"{g}.{n}": "OverflowError" for g in ["SO3", "SE3", "SO2", "SE2"] for n in ["identity", "random"]},                        # the abstract base's classmethods
     }
     counts = collections.Counter()
     failures = []
@@ -181,6 +187,12 @@ def _driver(target: str, examples: int) -> int:
         except allowed as e:
             counts[label, type(e).__name__] += 1
             return None
+        except MemoryError:
+            # Only for the callables that allocate a batch of a requested size.
+            if label.endswith((".identity", ".random")):
+                counts[label, "MemoryError"] += 1
+                return None
+            raise
         except NotImplementedError as e:
             # pow(r, n, modulus): SciPy's Rotation.__pow__ raises NotImplementedError too.
             if label.endswith("__pow__") and "modulus" in str(e):
