@@ -105,9 +105,18 @@ FUZZ_SMOKE_S   ?= 30
 FUZZ_LONG_RUNS ?= 10000000
 FUZZ_PARALLEL  ?= 2
 SAN_FLAGS      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-# Not run under the sanitizers: the install test (a CMake install and a consumer build) and the
-# compile-fail tests (they run the compiler, not kinema code).
-ASAN_CTEST_EXCLUDE ?= ^(install_and_consume|compile_fail\..*)$$
+# Built and run under the sanitizers: every test program except the three heaviest compiles
+# (test_accuracy: the 50-digit oracle; test_jacobians_jet and test_ceres_residuals/test_pgo:
+# Ceres templates), which keeps `make test` inside CI's 20 minutes on 2 cores. The code they
+# cover is exercised under the sanitizers by test_groups, test_jacobians, test_jet and
+# test_bad_input; `make test-asan ASAN_TARGETS=all` builds and runs everything.
+ASAN_TARGETS ?= test_so3 test_euler test_quaternion test_groups test_jacobians test_jet \
+                test_kinematics_rates test_kinematics_integration test_kinematics_twist \
+                test_frames test_g2o test_trajectory_io test_bad_input
+# Not run under the sanitizers: programs not built there (CTest's *_NOT_BUILT placeholders), the
+# install test (a CMake install and a consumer build) and the compile-fail tests (they run the
+# compiler, not kinema code).
+ASAN_CTEST_EXCLUDE ?= (_NOT_BUILT$$|^install_and_consume$$|^compile_fail\.)
 
 .PHONY: test-asan fuzz fuzz-smoke fuzz-long
 
@@ -117,7 +126,7 @@ $(ASAN_BUILD)/build.ninja:
 	  -DKINEMA_BUILD_BENCHMARKS=OFF
 
 test-asan: deps $(ASAN_BUILD)/build.ninja
-	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cmake --build $(ASAN_BUILD) -j $(JOBS) --target $(ASAN_TARGETS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -E '$(ASAN_CTEST_EXCLUDE)'
 
