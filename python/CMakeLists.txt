@@ -10,7 +10,7 @@ find_package(nanobind CONFIG REQUIRED)
 
 # NOMINSIZE: nanobind would otherwise build with -Os, which slows the Eigen kernels several times.
 nanobind_add_module(_kinema NB_STATIC NOMINSIZE
-  src/module.cpp src/bind_so3.cpp src/bind_se3.cpp src/bind_planar.cpp src/bind_kinematics.cpp)
+  src/module.cpp src/bind_so3.cpp src/bind_se3.cpp src/bind_planar.cpp src/bind_kinematics.cpp src/bind_frames.cpp)
 target_link_libraries(_kinema PRIVATE kinema::kinema)
 # -fno-math-errno lets sqrt inline (results are unchanged; errno is never read).
 target_compile_options(_kinema PRIVATE -Wall -Wextra -fno-math-errno)

@@ -21,4 +21,5 @@ NB_MODULE(_kinema, m) {
   bind_se3(m);
   bind_planar(m);
   bind_kinematics(m);
+  bind_frames(m);
 }

@@ -60,7 +60,7 @@ def test_integration():
     assert T[-1].is_approx(SE3.exp(2 * xi[0]), 1e-12)
 
 
-@pytest.mark.parametrize("module", ["kinema", "kinema._batch", "kinema._so3", "kinema._groups", "kinema.kinematics"])
+@pytest.mark.parametrize("module", ["kinema", "kinema._batch", "kinema._so3", "kinema._groups", "kinema.kinematics", "kinema.frames"])
 def test_docstring_examples(module):
     import importlib
 
@@ -85,4 +85,7 @@ def test_every_public_function_has_an_example():
     for name in kinematics.__all__:
         if ">>>" not in (getattr(kinematics, name).__doc__ or ""):
             missing.append(name)
+    for name in dir(kinema.FrameGraph):
+        if not name.startswith("_") and ">>>" not in (getattr(kinema.FrameGraph, name).__doc__ or ""):
+            missing.append(f"FrameGraph.{name}")
     assert not missing, missing
