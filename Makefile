@@ -42,8 +42,8 @@ test: build
 PYTHON      ?= python3
 VENV        ?= .venv
 VPY         := $(VENV)/bin/python
-PY_SOURCES  := pyproject.toml CMakeLists.txt $(shell find python include -type f 2>/dev/null)
-PY_PACKAGING:= pyproject.toml CMakeLists.txt python/CMakeLists.txt python/cmake/eigen_fallback.cmake
+PY_SOURCES  := pyproject.toml CMakeLists.txt $(shell find python include apps -type f 2>/dev/null)
+PY_PACKAGING:= pyproject.toml CMakeLists.txt python/CMakeLists.txt python/cmake/eigen_fallback.cmake python/kinema/_cli.py
 NOEIGEN_DIR := build-py/no-system-eigen
 
 .PHONY: test-python python-install
@@ -66,14 +66,19 @@ python-install: $(VENV)/.kinema-installed
 $(NOEIGEN_DIR)/ok: $(PY_PACKAGING)
 	rm -rf $(NOEIGEN_DIR) && mkdir -p $(NOEIGEN_DIR)
 	$(PYTHON) -m venv $(NOEIGEN_DIR)/venv
-	KINEMA_IGNORE_SYSTEM_EIGEN=ON $(NOEIGEN_DIR)/venv/bin/pip install -q . -Cbuild-dir=$(NOEIGEN_DIR)/build
+	KINEMA_IGNORE_SYSTEM_EIGEN=ON KINEMA_BUILD_APPS=OFF $(NOEIGEN_DIR)/venv/bin/pip install -q . -Cbuild-dir=$(NOEIGEN_DIR)/build
 	grep -q '^Eigen3_DIR.*cmeel.prefix' $(NOEIGEN_DIR)/build/CMakeCache.txt || \
 	  { echo "the no-system-Eigen build did not take Eigen from cmeel-eigen"; exit 1; }
 	cd $(NOEIGEN_DIR) && venv/bin/python -c "import kinema; r = kinema.SO3.from_euler('z', 90, degrees=True); \
 	  assert abs(r.apply([1, 0, 0]) - [0, 1, 0]).max() < 1e-15; print('pip install without a system Eigen: ok')"
+	@# Built without the program (KINEMA_BUILD_APPS=OFF): the console script must say so, exit 2.
+	$(NOEIGEN_DIR)/venv/bin/kinema pgo 2>&1 | grep -q 'without its command-line program' && \
+	  { $(NOEIGEN_DIR)/venv/bin/kinema pgo 2>/dev/null; [ $$? -eq 2 ]; }
 	touch $@
 
 test-python: $(VENV)/.kinema-installed $(NOEIGEN_DIR)/ok
+	@$(VENV)/bin/kinema pgo --help > /dev/null || \
+	  { echo "the kinema console script cannot run kinema pgo (was the package built without Ceres?)"; exit 1; }
 	$(VPY) -m pytest -q tests/python
 
 # ---- `make demo`: the pose-graph optimiser on its embedded synthetic sphere --------------------

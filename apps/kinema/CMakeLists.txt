@@ -20,3 +20,10 @@ if(OpenMP_CXX_FOUND)
 endif()
 install(TARGETS kinema_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES plot_pgo.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kinema)
+
+# pip install . (scikit-build-core): the program and its plotting script go into the Python
+# package as kinema/bin/, where the `kinema` console script (python/kinema/_cli.py) runs it.
+if(SKBUILD)
+  install(TARGETS kinema_cli RUNTIME DESTINATION kinema/bin COMPONENT python)
+  install(FILES plot_pgo.py DESTINATION kinema/bin COMPONENT python)
+endif()

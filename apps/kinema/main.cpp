@@ -51,15 +51,17 @@ std::string shell_quote(const std::string& s) {
 }
 
 // The plotting script: $KINEMA_PLOT_SCRIPT, else the one beside the sources (build tree), else
-// the installed copy in <prefix>/share/kinema.
+// an installed copy.
 std::string plot_script() {
   if (const char* env = std::getenv("KINEMA_PLOT_SCRIPT")) return env;
   if (std::filesystem::exists(KINEMA_PLOT_SCRIPT)) return KINEMA_PLOT_SCRIPT;
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const auto installed = exe.parent_path().parent_path() / "share" / "kinema" / "plot_pgo.py";
-    if (std::filesystem::exists(installed)) return installed.string();
+    // Beside the program (the Python package's copy in kinema/bin), else <prefix>/share/kinema.
+    for (const auto& installed : {exe.parent_path() / "plot_pgo.py",
+                                  exe.parent_path().parent_path() / "share" / "kinema" / "plot_pgo.py"})
+      if (std::filesystem::exists(installed)) return installed.string();
   }
   return KINEMA_PLOT_SCRIPT;
 }

@@ -1,0 +1,109 @@
+"""The `kinema pgo` program as the Python package exposes it: the `kinema` console script and
+`python -m kinema` (python/kinema/_cli.py running kinema/bin/kinema)."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from kinema import _cli
+
+try:
+    PROGRAM = _cli.program()
+except FileNotFoundError as e:  # a build without Ceres: `make test` checks that this does not happen
+    PROGRAM = None
+    WHY = str(e)
+
+needs_program = pytest.mark.skipif(PROGRAM is None, reason="kinema/bin/kinema was not built (no Ceres)")
+SCRIPT = Path(sys.executable).parent / "kinema"
+POSEGRAPH = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "posegraph"
+
+
+def run(*args, cwd=None):
+    return subprocess.run(list(args), capture_output=True, text=True, cwd=cwd, timeout=300)
+
+
+@needs_program
+@pytest.mark.parametrize("launcher", ["console script", "python -m kinema"])
+def test_help_lists_the_options_of_the_issue(launcher):
+    cmd = [str(SCRIPT)] if launcher == "console script" else [sys.executable, "-m", "kinema"]
+    if launcher == "console script" and not SCRIPT.exists():
+        pytest.skip(f"no console script at {SCRIPT} (package not installed into this interpreter's prefix)")
+    r = run(*cmd, "pgo", "--help")
+    assert r.returncode == 0, r.stderr
+    for option in ["FILE", "--init", "--max-iterations", "--output", "--plot", "--threads"]:
+        assert option in r.stdout
+    assert "kinema pgo" in r.stdout or "pgo" in r.stdout.splitlines()[0]
+
+
+@needs_program
+def test_synthetic_sphere_is_optimised_and_written(tmp_path):
+    out, summary = tmp_path / "sphere.g2o", tmp_path / "summary.json"
+    r = run(sys.executable, "-m", "kinema", "pgo", "--rings", "6", "--per-ring", "10",
+            "--output", str(out), "--json", str(summary))
+    assert r.returncode == 0, r.stderr
+    # A line per iteration and the summary the issue lists.
+    for field in ["poses / edges", "initial cost", "final cost", "iterations", "solve time", "total time"]:
+        assert field in r.stdout
+    s = json.loads(summary.read_text())
+    assert (s["poses"], s["dimension"]) == (60, 3)
+    assert s["converged"] and s["final_cost"] < 1e-2 * s["initial_cost"]
+    vertices = [ln for ln in out.read_text().splitlines() if ln.startswith("VERTEX_SE3:QUAT")]
+    assert len(vertices) == 60
+
+
+@needs_program
+def test_a_2d_graph_from_chordal_start_reaches_the_optimum_of_the_odometry_start(tmp_path):
+    # A square loop of 4 poses with a noisy closure, written by hand in g2o's VERTEX_SE2/EDGE_SE2.
+    g = tmp_path / "square.g2o"
+    info = "100 0 0 100 0 1000"
+    g.write_text("\n".join([
+        "VERTEX_SE2 0 0 0 0", "VERTEX_SE2 1 1.1 0 1.5", "VERTEX_SE2 2 1.0 1.2 3.0",
+        "VERTEX_SE2 3 -0.1 0.9 -1.6", "FIX 0",
+        f"EDGE_SE2 0 1 1 0 1.5708 {info}", f"EDGE_SE2 1 2 1 0 1.5708 {info}",
+        f"EDGE_SE2 2 3 1 0 1.5708 {info}", f"EDGE_SE2 3 0 1.05 0 1.5708 {info}", ""]))
+    costs = {}
+    for init in ["odometry", "chordal"]:
+        js = tmp_path / f"{init}.json"
+        r = run(sys.executable, "-m", "kinema", "pgo", str(g), "--init", init, "--json", str(js), "--quiet")
+        assert r.returncode == 0, r.stderr
+        costs[init] = json.loads(js.read_text())["final_cost"]
+    assert costs["chordal"] == pytest.approx(costs["odometry"], rel=1e-6)
+
+
+@needs_program
+def test_a_malformed_file_is_reported_with_file_line_and_field(tmp_path):
+    g = tmp_path / "bad.g2o"
+    g.write_text("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 zero 0\n")
+    r = run(sys.executable, "-m", "kinema", "pgo", str(g))
+    assert r.returncode == 2
+    assert f"{g}:2" in r.stderr and "error" in r.stderr
+
+
+@needs_program
+def test_plot_writes_a_png(tmp_path):
+    pytest.importorskip("matplotlib")
+    png = tmp_path / "pgo.png"
+    r = run(sys.executable, "-m", "kinema", "pgo", "--rings", "5", "--per-ring", "8", "--quiet", "--plot", str(png))
+    assert r.returncode == 0, r.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@needs_program
+@pytest.mark.skipif(not (POSEGRAPH / "intel.g2o").exists(), reason="../shared/data/posegraph/intel.g2o absent")
+def test_intel_from_the_shared_data(tmp_path):
+    js = tmp_path / "intel.json"
+    r = run(sys.executable, "-m", "kinema", "pgo", str(POSEGRAPH / "intel.g2o"), "--quiet", "--json", str(js))
+    assert r.returncode == 0, r.stderr
+    s = json.loads(js.read_text())
+    assert s["dimension"] == 2 and s["converged"] and s["final_cost"] < s["initial_cost"]
+
+
+def test_a_package_without_the_program_says_what_is_missing(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(_cli, "_BIN", tmp_path)
+    assert _cli.main(["pgo"]) == 2
+    err = capsys.readouterr().err
+    assert "without its command-line program" in err and "Ceres" in err
