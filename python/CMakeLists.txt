@@ -1,6 +1,6 @@
 # The Python extension kinema._kinema (built by scikit-build-core through `pip install .`;
 # included by the top-level CMakeLists.txt only when SKBUILD is set).
-find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 
 # nanobind is a build requirement (pyproject.toml); ask it where its CMake package lives.
 execute_process(
@@ -10,8 +10,11 @@ find_package(nanobind CONFIG REQUIRED)
 
 # NOMINSIZE: nanobind would otherwise build with -Os, which slows the Eigen kernels several times.
 nanobind_add_module(_kinema NB_STATIC NOMINSIZE
-  src/module.cpp src/bind_so3.cpp src/bind_se3.cpp src/bind_planar.cpp src/bind_kinematics.cpp src/bind_frames.cpp)
+  src/module.cpp src/bind_so3.cpp src/bind_se3.cpp src/bind_planar.cpp src/bind_kinematics.cpp src/bind_frames.cpp
+  src/bind_single.cpp)
 target_link_libraries(_kinema PRIVATE kinema::kinema)
+# bind_single.cpp uses NumPy's C API (single-element fast paths).
+target_include_directories(_kinema PRIVATE ${Python_NumPy_INCLUDE_DIRS})
 # -fno-math-errno lets sqrt inline (results are unchanged; errno is never read).
 target_compile_options(_kinema PRIVATE -Wall -Wextra -fno-math-errno)
 install(TARGETS _kinema LIBRARY DESTINATION kinema COMPONENT python)

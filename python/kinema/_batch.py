@@ -206,6 +206,10 @@ class LieGroup:
                        "log", "interpolate", "act"):
                 setattr(cls, "_kj_" + op, staticmethod(getattr(_kinema, f"{cls._prefix}_{op}_jac")))
             cls._k_exp_jacobian = staticmethod(getattr(_kinema, f"{cls._prefix}_exp_jacobian"))
+            # Single-element fast paths (bind_single.cpp): a new array, or None when the operands
+            # are not single elements of one dtype, and the batch path is taken.
+            for op in ("compose", "between", "inverse", "act"):
+                setattr(cls, "_k1_" + op, staticmethod(getattr(_kinema, f"{cls._prefix}_{op}1")))
 
     # ---- construction -------------------------------------------------------------------------
     def __init__(self, parameters: Any = None) -> None:
@@ -583,6 +587,11 @@ class LieGroup:
     def __mul__(self: G, other: Any) -> G:
         if type(other) is type(self):
             a, b = self._p, other._p
+            out = self._k1_compose(a, b)
+            if out is not None:  # fast path: single elements
+                obj = object.__new__(type(self))
+                obj._p = out
+                return obj
             if a.dtype is b.dtype and a.shape == b.shape:  # fast path: no broadcasting, no cast
                 out = np.empty_like(a)
                 self._k_compose(a, b, out)
@@ -604,8 +613,10 @@ class LieGroup:
             out, J = call_kernel("inverse", self._kj_inverse, [(self._p, 1)], [(self._P,), (self._DoF, self._DoF)])
             Z = type(self)._wrap(out)
             return Z, (J if side == "right" else Z.Adjoint() @ J @ self._inv_adjoint())
-        out = np.empty_like(self._p)
-        self._k_inverse(self._p, out)
+        out = self._k1_inverse(self._p)
+        if out is None:
+            out = np.empty_like(self._p)
+            self._k_inverse(self._p, out)
         return type(self)._wrap(out)
 
     def inv(self: G) -> G:
@@ -625,6 +636,10 @@ class LieGroup:
         array([0. , 0. , 0.2])
         """
         self._check_same(other, "between")
+        if jacobians is False:
+            out = self._k1_between(self._p, other._p)
+            if out is not None:  # fast path: single elements
+                return type(self)._wrap(out)
         side = _jacobian_side(jacobians)
         if side is not None:
             return self._group2_jac(other, self._kj_between, "between", side)
@@ -643,6 +658,10 @@ class LieGroup:
         array([[ 0.,  1.,  0.],
                [-1.,  0.,  0.]])
         """
+        if jacobians is False and type(points) is np.ndarray:
+            out = self._k1_act(self._p, points, bool(inverse))
+            if out is not None:  # fast path: one element, one point
+                return out
         v = as_float_array(points, "act")
         a = self._p
         side = _jacobian_side(jacobians)
@@ -657,7 +676,7 @@ class LieGroup:
                 Ja = Ja @ self._inv_adjoint()
             return out, Ja, Jp
         if a.ndim == 1 and v.ndim == 1 and v.shape[0] == self._Dim and v.dtype is a.dtype:
-            out = np.empty_like(v)  # fast path: one element, one point
+            out = np.empty_like(v)  # one element, one point given as a list
             self._k_act(a, v, out, inverse)
             return out
         if v.ndim == 0 or v.shape[-1] != self._Dim:
@@ -685,6 +704,10 @@ class LieGroup:
         >>> SO3.from_euler("z", 90, degrees=True).apply([1, 0, 0]).round(12)
         array([0., 1., 0.])
         """
+        if type(vectors) is np.ndarray:
+            out = self._k1_act(self._p, vectors, bool(inverse))
+            if out is not None:  # fast path: one element, one point
+                return out
         return self.act(vectors, inverse)
 
     # ---- Lie algebra and manifold -------------------------------------------------------------

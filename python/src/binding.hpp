@@ -488,5 +488,6 @@ void bind_se3(nb::module_& m);
 void bind_planar(nb::module_& m);
 void bind_kinematics(nb::module_& m);
 void bind_frames(nb::module_& m);
+void bind_single(nb::module_& m);
 
 }  // namespace kinema::python

@@ -22,4 +22,5 @@ NB_MODULE(_kinema, m) {
   bind_planar(m);
   bind_kinematics(m);
   bind_frames(m);
+  bind_single(m);
 }
