@@ -12,6 +12,7 @@
 #include "kinema/kinematics/quaternion_rates.hpp"
 #include "kinema/kinematics/twist_integration.hpp"
 #include "kinema/rotation/euler.hpp"
+#include "kinema/rotation/euler_batch.hpp"
 #include "kinema/rotation/matrix.hpp"
 #include "kinema/rotation/quaternion.hpp"
 #include "kinema/rotation/skew.hpp"

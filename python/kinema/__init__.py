@@ -7,7 +7,7 @@ leading shape; every operation runs in kinema's C++ core with the GIL released.
 >>> import numpy as np
 >>> from kinema import SO3
 >>> r = SO3.from_euler("xyz", [[0, 0, 90], [90, 0, 0]], degrees=True)
->>> r.apply([1, 0, 0]).round(12)
+>>> r.apply([1, 0, 0]).round(12) + 0.0  # (+ 0.0: a rounded -2e-16 would print as -0.)
 array([[0., 1., 0.],
        [1., 0., 0.]])
 """

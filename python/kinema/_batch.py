@@ -701,7 +701,7 @@ class LieGroup:
 
         >>> import numpy as np
         >>> from kinema import SO3
-        >>> SO3.from_euler("z", 90, degrees=True).apply([1, 0, 0]).round(12)
+        >>> SO3.from_euler("z", 90, degrees=True).apply([1, 0, 0]).round(12) + 0.0
         array([0., 1., 0.])
         """
         if type(vectors) is np.ndarray:

@@ -64,7 +64,7 @@ class SO3(LieGroup):
     >>> import numpy as np
     >>> from kinema import SO3
     >>> R_WB = SO3.from_euler("ZYX", [90, 0, 0], degrees=True)   # yaw 90°
-    >>> R_WB.apply([1, 0, 0]).round(12)                           # body x axis in the world
+    >>> R_WB.apply([1, 0, 0]).round(12) + 0.0                     # body x axis in the world
     array([0., 1., 0.])
     """
 
@@ -252,7 +252,7 @@ class SO3(LieGroup):
         sequences) also returns d(R ⊕ δ)/d(angles) ``(..., 3, 3)``, the Euler-rate matrix E_B.
 
         >>> from kinema import SO3
-        >>> SO3.from_euler("ZYX", [90, 0, 0], degrees=True).apply([1, 0, 0]).round(12)
+        >>> SO3.from_euler("ZYX", [90, 0, 0], degrees=True).apply([1, 0, 0]).round(12) + 0.0
         array([0., 1., 0.])
         """
         seq = _parse_seq(seq)
@@ -327,7 +327,7 @@ class SO3(LieGroup):
         """Aerospace 3-2-1: ``Rz(yaw) · Ry(pitch) · Rx(roll)`` = ``from_euler("ZYX", (yaw, pitch, roll))``.
 
         >>> from kinema import SO3
-        >>> SO3.from_rpy(0, 0, 90, degrees=True).apply([1, 0, 0]).round(12)
+        >>> SO3.from_rpy(0, 0, 90, degrees=True).apply([1, 0, 0]).round(12) + 0.0
         array([0., 1., 0.])
         """
         r, p, y = np.broadcast_arrays(*(as_float_array(x, "from_rpy") for x in (roll, pitch, yaw)))

@@ -124,14 +124,24 @@ struct SO3Ops {
         },
         src(q, 4));
   }
+  // The batched conversions of rotation/euler_batch.hpp (vector math over blocks), per thread chunk.
   static CheckResult from_euler(const std::string& seq, In<S> angles, Out<S> out, double scale) {
     const EulerSequence sequence(seq);  // throws std::invalid_argument → ValueError
-    return run_checked(
-        dst(out, 4),
-        [&sequence, scale](S* o, const S* p) {
-          store(G::from_euler(sequence, V3(VectorView<S, 3>(p)) * S(scale)).quaternion(), o);
-        },
-        src(angles, 3));
+    const Src<S> a = src(angles, 3);
+    const Dst<S> d = dst(out, 4);
+    require(a.n == d.n, "kinema._kinema: input batch does not match the output batch");
+    std::atomic<std::int64_t> bad{-1};
+    parallel_for_nogil(d.n, [&](std::size_t b, std::size_t e) {
+      const std::int64_t i = euler_to_quaternions(sequence, a.p + 3 * b, S(scale), d.p + 4 * b, e - b);
+      keep_lowest(bad, i < 0 ? i : static_cast<std::int64_t>(b) + i);
+    });
+    if (bad < 0) return {-1, std::string()};
+    try {  // the core's message for that element
+      (void)G::from_euler(sequence, V3(VectorView<S, 3>(a.at(bad))) * S(scale));
+    } catch (const std::exception& ex) {
+      return {bad.load(), ex.what()};
+    }
+    return {bad.load(), "from_euler: non-finite angles"};
   }
   // Returns (number of elements in gimbal lock, first such index or −1). Angles are in the
   // core's canonical ranges (first and third in [−π, π]; SciPy may return −π where kinema
@@ -141,35 +151,14 @@ struct SO3Ops {
     const EulerSequence sequence(seq);
     const Src<S> s = src(q, 4);
     const Dst<S> d = dst(out, 3);
-    check_count(s, d.n);
+    require(s.n == d.n, "kinema._kinema: input batch does not match the output batch");
     std::atomic<std::int64_t> locks{0};
     std::atomic<std::int64_t> first{-1};
-    auto body = [&](std::size_t b, std::size_t e) {
-      std::int64_t local = 0, local_first = -1;
-      for (std::size_t i = b; i < e; ++i) {
-        bool lock = false;
-        const S* p = s.at(i);
-        V3 a = quaternion_to_euler(sequence, Q(p[3], p[0], p[1], p[2]), &lock);
-        a *= S(scale);
-        VectorOut<S, 3>{d.at(i)} = a;
-        if (lock) {
-          if (local == 0) local_first = static_cast<std::int64_t>(i);
-          ++local;
-        }
-      }
-      if (local) {
-        locks += local;
-        std::int64_t cur = first.load();
-        while ((cur < 0 || local_first < cur) && !first.compare_exchange_weak(cur, local_first)) {
-        }
-      }
-    };
-    if (d.n >= kReleaseGilFrom) {
-      nb::gil_scoped_release release;
-      parallel_for(d.n, body);
-    } else {
-      body(0, d.n);
-    }
+    parallel_for_nogil(d.n, [&](std::size_t b, std::size_t e) {
+      std::int64_t local_first = -1;
+      locks += quaternions_to_euler(sequence, s.p + 4 * b, S(scale), d.p + 3 * b, e - b, &local_first);
+      keep_lowest(first, local_first < 0 ? local_first : static_cast<std::int64_t>(b) + local_first);
+    });
     return {locks.load(), first.load()};
   }
   // Modified Rodrigues parameters p = v / (1 + w) with w ≥ 0 (SciPy's as_mrp) and back,

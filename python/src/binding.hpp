@@ -71,6 +71,25 @@ void parallel_for(std::size_t n, const Body& body) {
   for (auto& t : pool) t.join();
 }
 
+// parallel_for with the GIL released for batches of kReleaseGilFrom elements or more.
+template <class Body>
+void parallel_for_nogil(std::size_t n, const Body& body) {
+  if (n >= kReleaseGilFrom) {
+    nb::gil_scoped_release release;
+    parallel_for(n, body);
+  } else {
+    body(std::size_t(0), n);
+  }
+}
+
+// Lowers `first` to `index` (the first failing element over all threads); index < 0 is ignored.
+inline void keep_lowest(std::atomic<std::int64_t>& first, std::int64_t index) {
+  if (index < 0) return;
+  std::int64_t cur = first.load();
+  while ((cur < 0 || index < cur) && !first.compare_exchange_weak(cur, index)) {
+  }
+}
+
 // ---- operands ----------------------------------------------------------------------------------
 template <class S>
 struct Src {
@@ -117,12 +136,7 @@ void run(const Dst<S>& out, const F& f, const Ins&... ins) {
   auto body = [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) f(out.at(i), ins.at(i)...);
   };
-  if (n >= kReleaseGilFrom) {
-    nb::gil_scoped_release release;
-    parallel_for(n, body);
-  } else {
-    body(0, n);
-  }
+  parallel_for_nogil(n, body);
 }
 
 // Runs f(i) for i in [0, n); f must not throw. For kernels with several outputs.
@@ -131,12 +145,7 @@ void run_indexed(std::size_t n, const F& f) {
   auto body = [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) f(i);
   };
-  if (n >= kReleaseGilFrom) {
-    nb::gil_scoped_release release;
-    parallel_for(n, body);
-  } else {
-    body(0, n);
-  }
+  parallel_for_nogil(n, body);
 }
 template <class S>
 void check_outputs(std::size_t n, std::initializer_list<const Dst<S>*> outs) {
@@ -167,12 +176,7 @@ CheckResult run_checked(const Dst<S>& out, const F& f, const Ins&... ins) {
       }
     }
   };
-  if (n >= kReleaseGilFrom) {
-    nb::gil_scoped_release release;
-    parallel_for(n, body);
-  } else {
-    body(0, n);
-  }
+  parallel_for_nogil(n, body);
   return {bad, message};
 }
 

@@ -20,6 +20,13 @@ include(GoogleTest)
 
 kinema_add_test(test_so3 test_so3.cpp)
 kinema_add_test(test_euler test_euler.cpp)
+# The batched Euler conversions, with std:: math and (where glibc has it) with libmvec.
+kinema_add_test(test_euler_batch test_euler_batch.cpp)
+include(${PROJECT_SOURCE_DIR}/cmake/libmvec.cmake)
+if(KINEMA_HAVE_GLIBC_LIBMVEC)
+  kinema_add_test(test_euler_batch_libmvec test_euler_batch.cpp)
+  kinema_use_libmvec(test_euler_batch_libmvec)
+endif()
 kinema_add_test(test_quaternion test_quaternion.cpp)
 kinema_add_test(test_groups test_groups.cpp)
 kinema_add_test(test_jacobians test_jacobians.cpp)

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinema import SE3, SO3
+from kinema import SE3, SO3, _kinema
 
 ROOT = Path(__file__).resolve().parents[2]
 EIGEN = next((p for p in ("/usr/include/eigen3", "/usr/local/include/eigen3") if Path(p, "Eigen").is_dir()), None)
@@ -33,7 +33,11 @@ int main() {
     Eigen::Matrix<double, 6, 1> tau; tau << t[0], t[1], t[2], t[3], t[4], t[5];
     auto out = [](const auto& m) { for (int k = 0; k < m.size(); ++k) std::printf("%.17g ", m(k)); };
     out(A.xyzw()); out((A * B).xyzw()); out(A.log()); out(SO3d::exp(th).xyzw()); out(A * p);
-    out(A.to_euler("ZYX")); out(A.minus(B));
+    // Euler conversions: the batched functions the package runs (rotation/euler_batch.hpp).
+    Eigen::Vector3d e; Eigen::Vector4d qe;
+    euler_to_quaternions(EulerSequence("xyz"), t, 1.0, qe.data(), 1);
+    quaternions_to_euler(EulerSequence("ZYX"), A.xyzw().data(), 1.0, e.data(), 1);
+    out(e); out(qe); out(A.minus(B));
     const SE3d T = SE3d::exp(tau);
     out(T.parameters()); out(T.log()); out(T * p);
     Eigen::Matrix3d M = A.matrix(); out(Eigen::Map<Eigen::Matrix<double, 9, 1>>(M.data()));
@@ -51,8 +55,10 @@ def cpp_program(tmp_path_factory):
     d = tmp_path_factory.mktemp("cpp")
     src, exe = d / "same.cpp", d / "same"
     src.write_text(PROGRAM)
-    r = subprocess.run([cxx, "-std=c++17", "-O2", "-I", str(ROOT / "include"), "-I", EIGEN, str(src), "-o", str(exe)],
-                       capture_output=True, text=True)
+    # The same vector math as the extension (kinema._kinema.vector_math: "avx512", "avx2" or "scalar").
+    libmvec = ["-DKINEMA_USE_LIBMVEC=1", "-lmvec"] if _kinema.vector_math != "scalar" else []
+    r = subprocess.run([cxx, "-std=c++17", "-O2", "-I", str(ROOT / "include"), "-I", EIGEN, str(src), "-o", str(exe),
+                        *libmvec], capture_output=True, text=True)
     if r.returncode != 0:
         pytest.skip("could not compile the C++ reference program:\n" + r.stderr[-2000:])
     return exe
@@ -71,7 +77,7 @@ def test_python_equals_cpp(cpp_program, rng):
     T = SE3.exp(tau)
     py = np.concatenate([
         A.as_quat(), (A * B).as_quat(), A.log(), SO3.exp(tau[:, 3:]).as_quat(), A.apply(v),
-        A.as_euler("ZYX"), A.minus(B), T.parameters(), T.log(), T.apply(v),
+        A.as_euler("ZYX"), SO3.from_euler("xyz", tau[:, :3]).as_quat(), A.minus(B), T.parameters(), T.log(), T.apply(v),
         A.as_matrix().transpose(0, 2, 1).reshape(n, 9),  # Eigen's column-major order
     ], axis=1)
     assert cpp.shape == py.shape

@@ -11,6 +11,14 @@
 
 #include <Eigen/Core>
 
+// For small formulas called with compile-time indices from batch loops (rotation/euler_batch.hpp):
+// inlined, their index arithmetic folds away and their arrays live in registers.
+#if defined(__GNUC__) || defined(__clang__)
+#define KINEMA_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define KINEMA_ALWAYS_INLINE inline
+#endif
+
 namespace kinema {
 
 // The real type underneath a scalar: double for double and for ceres::Jet<double, N>.

@@ -73,69 +73,111 @@ class EulerSequence {
   bool intrinsic_ = false;
 };
 
-// Unit quaternion of the rotation by `angle` about coordinate axis `axis` (0, 1, 2).
+// The axes of a sequence as plain values: rotation/euler_batch.hpp passes compile-time constants
+// (one instantiation per sequence), so that the formulas below compile without runtime indices.
+struct EulerAxisOrder {
+  int a0, a1, a2;
+  bool intrinsic;
+  constexpr EulerAxisOrder(int x, int y, int z, bool in) : a0(x), a1(y), a2(z), intrinsic(in) {}
+  EulerAxisOrder(const EulerSequence& seq)  // NOLINT: implicit on purpose
+      : a0(seq.axes()[0]), a1(seq.axes()[1]), a2(seq.axes()[2]), intrinsic(seq.intrinsic()) {}
+  constexpr bool proper() const { return a0 == a2; }
+};
+
+namespace detail {
+// q ← q ⊗ e (right = true) or e ⊗ q, for the elementary quaternion e = (c, s·e_k):
+//   q ⊗ e = (c w − s v_k,  c v + s w e_k + s v × e_k),  e ⊗ q: the same with − s v × e_k,
+// where v × e_k has components (k+1: v_{k+2}, k+2: −v_{k+1}, k: 0), indices mod 3.
 template <class S>
-Eigen::Quaternion<S> elementary_quaternion(int axis, const S& angle) {
-  using std::cos;
-  using std::sin;
-  const S h = angle / S(2);
-  Eigen::Quaternion<S> q(cos(h), S(0), S(0), S(0));
-  q.vec()(axis) = sin(h);
-  return q;
+KINEMA_ALWAYS_INLINE void multiply_elementary(S& w, S (&v)[3], int k, const S& c, const S& s, bool right) {
+  const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+  const S ss = right ? s : S(-s);
+  const S w_new = c * w - s * v[k];
+  const S vk = c * v[k] + s * w;
+  const S vk1 = c * v[k1] + ss * v[k2];
+  const S vk2 = c * v[k2] - ss * v[k1];
+  w = w_new;
+  v[k] = vk;
+  v[k1] = vk1;
+  v[k2] = vk2;
+}
+}  // namespace detail
+
+// R from Euler angles given the cosines c[i] and sines s[i] of the half angles (angle i / 2):
+// the product of the three elementary quaternions (cos h, sin h · e_axis), composed as defined
+// above. rotation/euler_batch.hpp calls it with sines and cosines computed over whole batches.
+// (Writes x, y, z, w to xyzw one scalar at a time: batch loops store straight to their output.)
+template <class S>
+KINEMA_ALWAYS_INLINE void euler_to_quaternion_half_sincos(const EulerAxisOrder& seq, const S (&c)[3],
+                                                          const S (&s)[3], S* xyzw) {
+  S w = c[0], v[3] = {S(0), S(0), S(0)};
+  v[seq.a0] = s[0];
+  detail::multiply_elementary(w, v, seq.a1, c[1], s[1], seq.intrinsic);
+  detail::multiply_elementary(w, v, seq.a2, c[2], s[2], seq.intrinsic);
+  xyzw[0] = v[0];
+  xyzw[1] = v[1];
+  xyzw[2] = v[2];
+  xyzw[3] = w;
 }
 
 // R from Euler angles (radians), composed from elementary rotations as defined above.
 template <class S>
 Eigen::Quaternion<S> euler_to_quaternion(const EulerSequence& seq, const Eigen::Matrix<S, 3, 1>& angles) {
-  Eigen::Quaternion<S> q = elementary_quaternion(seq.axes()[0], angles(0));
-  for (int i = 1; i < 3; ++i) {
-    const Eigen::Quaternion<S> e = elementary_quaternion(seq.axes()[i], angles(i));
-    q = seq.intrinsic() ? q * e : e * q;
+  using std::cos;
+  using std::sin;
+  S c[3], s[3];
+  for (int i = 0; i < 3; ++i) {
+    const S h = angles(i) / S(2);
+    c[i] = cos(h);
+    s[i] = sin(h);
   }
+  Eigen::Quaternion<S> q;
+  euler_to_quaternion_half_sincos(EulerAxisOrder(seq), c, s, q.coeffs().data());
   return q;
 }
 
-// Euler angles of the rotation q (need not be normalised). Sets *gimbal_lock when the middle
-// angle is within Constants::gimbal_lock_tolerance of its singular value.
+// quaternion_to_euler in its three steps (rotation/euler_batch.hpp runs the middle one, the
+// transcendental functions, over whole batches):
+//  1. euler_abcd: four linear combinations (a, b, c, d) of the quaternion's coefficients;
+//  2. middle_half = atan2(hypot(c, d), hypot(a, b)), half_sum = atan2(b, a), half_diff = atan2(d, c);
+//  3. euler_from_half_angles: the angles, with the gimbal-lock cases and the ranges.
+//
+// Extrinsic proper (i, j, i) with angles (a, b, c) gives, with σ = (a+c)/2, δ = (c−a)/2:
+//   w = cos(b/2) cos σ,  q_i = cos(b/2) sin σ,  q_j = sin(b/2) cos δ,  ε q_k = sin(b/2) sin δ.
+// Extrinsic Tait-Bryan (i, j, k) maps to the same form with β = ε b + π/2 in place of b and
+//   (w − ε q_j, q_i + q_k, w + ε q_j, q_k − q_i)   (common factor √2 dropped),
+// derived by expanding q_k(c) q_j(b) q_i(a) and using cos x ± sin x = √2 sin/cos(x ± π/4)
+// (after Bernardes & Viollet 2022). An intrinsic sequence equals the reversed extrinsic one with
+// the angles reversed: R_a1(α) R_a2(β) R_a3(γ) is extrinsic (a3, a2, a1) with angles (γ, β, α).
+struct EulerAxes {
+  int i, j, k;
+  bool proper, intrinsic;
+  int sign;  // Levi-Civita sign of (i, j, k): +1 for cyclic order
+  constexpr explicit EulerAxes(const EulerAxisOrder& seq)
+      : i(seq.intrinsic ? seq.a2 : seq.a0),
+        j(seq.a1),
+        k(seq.proper() ? 3 - i - j : (seq.intrinsic ? seq.a0 : seq.a2)),
+        proper(seq.proper()),
+        intrinsic(seq.intrinsic),
+        sign(((j - i + 3) % 3 == 1) ? 1 : -1) {}
+};
+
 template <class S>
-Eigen::Matrix<S, 3, 1> quaternion_to_euler(const EulerSequence& seq, const Eigen::Quaternion<S>& q,
-                                           bool* gimbal_lock = nullptr) {
-  using std::atan2;
-  using std::hypot;
+KINEMA_ALWAYS_INLINE std::array<S, 4> euler_abcd(const EulerAxes& ax, const Eigen::Quaternion<S>& q) {
+  const S qw = q.w(), qi = q.vec()(ax.i), qj = q.vec()(ax.j), qk = q.vec()(ax.k);
+  const S sign = S(ax.sign);
+  if (ax.proper) return {qw, qi, qj, sign * qk};
+  return {qw - sign * qj, qi + qk, qw + sign * qj, qk - qi};
+}
+
+// Sets *gimbal_lock when the middle angle is within Constants::gimbal_lock_tolerance of its
+// singular value.
+template <class S>
+KINEMA_ALWAYS_INLINE Eigen::Matrix<S, 3, 1> euler_from_half_angles(const EulerAxes& ax, const S& middle_half, const S& half_sum,
+                                               const S& half_diff, bool* gimbal_lock = nullptr) {
   using Real = real_t<S>;
   const Real pi = pi_v<Real>;
-  // An intrinsic sequence equals the reversed extrinsic one with the angles reversed:
-  // R_a1(α) R_a2(β) R_a3(γ) is extrinsic (a3, a2, a1) with angles (γ, β, α).
-  const bool intrinsic = seq.intrinsic();
-  const int i = intrinsic ? seq.axes()[2] : seq.axes()[0];
-  const int j = seq.axes()[1];
-  const bool proper = seq.proper();
-  const int k = proper ? 3 - i - j : (intrinsic ? seq.axes()[0] : seq.axes()[2]);
-  // Levi-Civita sign of (i, j, k): +1 for cyclic order.
-  const S sign = S(((j - i + 3) % 3 == 1) ? 1 : -1);
-
-  // Extrinsic proper (i, j, i) with angles (a, b, c) gives, with σ = (a+c)/2, δ = (c−a)/2:
-  //   w = cos(b/2) cos σ,  q_i = cos(b/2) sin σ,  q_j = sin(b/2) cos δ,  ε q_k = sin(b/2) sin δ.
-  // Extrinsic Tait-Bryan (i, j, k) maps to the same form with β = ε b + π/2 in place of b and
-  //   (w − ε q_j, q_i + q_k, w + ε q_j, q_k − q_i)   (common factor √2 dropped),
-  // derived by expanding q_k(c) q_j(b) q_i(a) and using cos x ± sin x = √2 sin/cos(x ± π/4).
-  const S qw = q.w(), qi = q.vec()(i), qj = q.vec()(j), qk = q.vec()(k);
-  S a, b, c, d;
-  if (proper) {
-    a = qw;
-    b = qi;
-    c = qj;
-    d = sign * qk;
-  } else {
-    a = qw - sign * qj;
-    b = qi + qk;
-    c = qw + sign * qj;
-    d = qk - qi;
-  }
-  Eigen::Matrix<S, 3, 1> angles;
-  S middle = S(2) * atan2(hypot(c, d), hypot(a, b));  // in [0, π]
-  const S half_sum = atan2(b, a);
-  const S half_diff = atan2(d, c);
+  S middle = S(2) * middle_half;  // in [0, π]
   const Real tol = constants<S>::gimbal_lock_tolerance;
   const bool lock_zero = value_of(middle) <= tol;
   const bool lock_pi = value_of(middle) >= pi - tol;
@@ -147,14 +189,14 @@ Eigen::Matrix<S, 3, 1> quaternion_to_euler(const EulerSequence& seq, const Eigen
     // Only the sum (lock at 0) or the difference (lock at π) is determined; the caller's third
     // angle is set to 0. For intrinsic sequences the caller's third angle is `first` here.
     if (lock_zero) {
-      first = intrinsic ? S(0) : S(2) * half_sum;
-      third = intrinsic ? S(2) * half_sum : S(0);
+      first = ax.intrinsic ? S(0) : S(2) * half_sum;
+      third = ax.intrinsic ? S(2) * half_sum : S(0);
     } else {
-      first = intrinsic ? S(0) : S(-2) * half_diff;
-      third = intrinsic ? S(2) * half_diff : S(0);
+      first = ax.intrinsic ? S(0) : S(-2) * half_diff;
+      third = ax.intrinsic ? S(2) * half_diff : S(0);
     }
   }
-  if (!proper) middle = sign * (middle - S(pi / 2));  // b = ε (β − π/2)
+  if (!ax.proper) middle = S(ax.sign) * (middle - S(pi / 2));  // b = ε (β − π/2)
   auto wrap = [pi](S x) {
     if (value_of(x) < -pi) return x + S(2 * pi);
     if (value_of(x) > pi) return x - S(2 * pi);
@@ -162,12 +204,26 @@ Eigen::Matrix<S, 3, 1> quaternion_to_euler(const EulerSequence& seq, const Eigen
   };
   first = wrap(first);
   third = wrap(third);
-  if (intrinsic)
+  Eigen::Matrix<S, 3, 1> angles;
+  if (ax.intrinsic)
     angles << third, middle, first;
   else
     angles << first, middle, third;
   if (gimbal_lock) *gimbal_lock = lock_zero || lock_pi;
   return angles;
+}
+
+// Euler angles of the rotation q (need not be normalised). Sets *gimbal_lock when the middle
+// angle is within Constants::gimbal_lock_tolerance of its singular value.
+template <class S>
+Eigen::Matrix<S, 3, 1> quaternion_to_euler(const EulerSequence& seq, const Eigen::Quaternion<S>& q,
+                                           bool* gimbal_lock = nullptr) {
+  using std::atan2;
+  using std::hypot;
+  const EulerAxes ax{EulerAxisOrder(seq)};
+  const auto [a, b, c, d] = euler_abcd(ax, q);
+  return euler_from_half_angles(ax, S(atan2(hypot(c, d), hypot(a, b))), S(atan2(b, a)), S(atan2(d, c)),
+                                gimbal_lock);
 }
 
 }  // namespace kinema

@@ -1,0 +1,26 @@
+# kinema_use_libmvec(target [RESULT var]): compiles `target` with KINEMA_USE_LIBMVEC and links
+# glibc's vector math library when glibc has the variants core/vector_math.hpp calls (x86-64,
+# glibc 2.35+: atan2 and hypot); sets `var` to whether it did.
+include_guard(GLOBAL)
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_LIBRARIES mvec)
+check_cxx_source_compiles("
+#include <immintrin.h>
+extern \"C\" __m256d _ZGVdN4vv_atan2(__m256d, __m256d);
+__attribute__((target(\"avx2\"))) int main() {
+  volatile __m256d x = _ZGVdN4vv_atan2(_mm256_set1_pd(1), _mm256_set1_pd(1));
+  (void)x;
+  return 0;
+}" KINEMA_HAVE_GLIBC_LIBMVEC)
+unset(CMAKE_REQUIRED_LIBRARIES)
+
+function(kinema_use_libmvec target)
+  cmake_parse_arguments(ARG "" "RESULT" "" ${ARGN})
+  if(KINEMA_HAVE_GLIBC_LIBMVEC)
+    target_compile_definitions(${target} PRIVATE KINEMA_USE_LIBMVEC=1)
+    target_link_libraries(${target} PRIVATE mvec)
+  endif()
+  if(ARG_RESULT)
+    set(${ARG_RESULT} ${KINEMA_HAVE_GLIBC_LIBMVEC} PARENT_SCOPE)
+  endif()
+endfunction()

@@ -1,0 +1,136 @@
+// rotation/euler_batch.hpp against the scalar conversions. Built twice (tests/cpp/CMakeLists.txt):
+// test_euler_batch with std:: math, where the batch must equal SO3::from_euler / quaternion_to_euler
+// to the last bit, and test_euler_batch_libmvec with KINEMA_USE_LIBMVEC (when glibc has it),
+// where glibc's vector routines may differ by a few ulp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <kinema/kinema.hpp>
+
+#include "test_support.hpp"
+
+namespace {
+
+using namespace kinema;
+
+#ifdef KINEMA_USE_LIBMVEC
+// glibc's vector routines are within a few ulp of std::: measured here at most 4.4e-16 on the
+// quaternion coefficients (2 ulp) and 1.8e-15 on angles up to π (4 ulp).
+constexpr double kTol = 1e-15, kAngleTol = 4e-15;
+#else
+constexpr double kTol = 0.0, kAngleTol = 0.0;
+#endif
+
+// Random angles in (−π, π]³, with gimbal-lock and boundary cases mixed in.
+std::vector<double> test_angles(std::size_t n, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  std::vector<double> a(3 * n);
+  for (double& x : a) x = u(gen);
+  const double special[] = {0.0, M_PI / 2, -M_PI / 2, M_PI, -M_PI, 1e-9, M_PI / 2 - 1e-9, 1e-300};
+  for (std::size_t i = 0; i < n; i += 7) a[3 * i + 1] = special[(i / 7) % 8];
+  return a;
+}
+
+TEST(EulerBatch, FromEulerEqualsTheScalarConversionForEverySequence) {
+  std::printf("vector math: %s\n", vector_math::implementation());
+  for (const std::string& seq : test::all_sequences()) {
+    const EulerSequence s(seq);
+    for (std::size_t n : {1u, 7u, 8u, 9u, 255u, 256u, 257u, 1000u}) {
+      const auto a = test_angles(n, 17 + n);
+      std::vector<double> q(4 * n);
+      ASSERT_EQ(euler_to_quaternions(s, a.data(), 1.0, q.data(), n), -1);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector4d ref = SO3d::from_euler(s, Eigen::Vector3d(a[3 * i], a[3 * i + 1], a[3 * i + 2])).xyzw();
+        for (int k = 0; k < 4; ++k) ASSERT_NEAR(q[4 * i + k], ref(k), kTol) << seq << " n=" << n << " i=" << i;
+      }
+    }
+  }
+}
+
+TEST(EulerBatch, AsEulerEqualsTheScalarConversionIncludingGimbalLock) {
+  for (const std::string& seq : test::all_sequences()) {
+    const EulerSequence s(seq);
+    const std::size_t n = 1001;
+    const auto a = test_angles(n, 5);
+    std::vector<double> q(4 * n), back(3 * n);
+    euler_to_quaternions(s, a.data(), 1.0, q.data(), n);
+    q[4 * 3 + 0] *= 3.0;  // an unnormalised quaternion
+    std::int64_t first = -2;
+    const std::int64_t locks = quaternions_to_euler(s, q.data(), 1.0, back.data(), n, &first);
+    std::int64_t ref_locks = 0, ref_first = -1;
+    for (std::size_t i = 0; i < n; ++i) {
+      bool lock = false;
+      const Eigen::Vector3d ref =
+          quaternion_to_euler(s, Eigen::Quaterniond(q[4 * i + 3], q[4 * i], q[4 * i + 1], q[4 * i + 2]), &lock);
+      if (lock && ref_locks++ == 0) ref_first = static_cast<std::int64_t>(i);
+      for (int k = 0; k < 3; ++k) {
+        // ±π for the first and third angle are the same angle; the vector atan2 may pick the other.
+        double d = std::abs(back[3 * i + k] - ref(k));
+        if (k != 1 && kTol > 0) d = std::min(d, std::abs(d - 2 * M_PI));
+        ASSERT_LE(d, kAngleTol + (lock ? 4e-9 : 0.0)) << seq << " i=" << i << " k=" << k;
+      }
+    }
+    EXPECT_EQ(locks, ref_locks) << seq;
+    EXPECT_EQ(first, ref_first) << seq;
+    EXPECT_GT(locks, 0) << seq;  // the special middle angles do reach gimbal lock
+  }
+}
+
+TEST(EulerBatch, ScaleIsAppliedBeforeTheFunctions) {
+  const EulerSequence s("ZYX");
+  const double deg[] = {30.0, -45.0, 120.0};
+  double q[4], back[3];
+  euler_to_quaternions(s, deg, M_PI / 180, q, 1);
+  const Eigen::Vector4d ref = SO3d::from_euler(s, Eigen::Vector3d(deg[0], deg[1], deg[2]) * (M_PI / 180)).xyzw();
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(q[k], ref(k), kTol + 1e-300);
+  quaternions_to_euler(s, q, 180 / M_PI, back, 1);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(back[k], deg[k], 1e-12);
+}
+
+TEST(EulerBatch, TheFirstNonFiniteAngleIsReportedAndEarlierElementsAreWritten) {
+  const EulerSequence s("xyz");
+  const std::size_t n = 600;
+  auto a = test_angles(n, 3);
+  a[3 * 300 + 2] = std::numeric_limits<double>::quiet_NaN();
+  a[3 * 450] = std::numeric_limits<double>::infinity();
+  std::vector<double> q(4 * n, -7.0);
+  EXPECT_EQ(euler_to_quaternions(s, a.data(), 1.0, q.data(), n), 300);
+  EXPECT_NE(q[4 * 299 + 3], -7.0);
+  EXPECT_EQ(q[4 * 300 + 3], -7.0);
+  // A finite angle that overflows once scaled is non-finite too.
+  const double big[3] = {1e308, 0, 0};
+  EXPECT_EQ(euler_to_quaternions(s, big, 10.0, q.data(), 1), 0);
+}
+
+TEST(EulerBatch, AnElementsResultDoesNotDependOnItsPlaceInTheBatch) {
+  const EulerSequence s("XYZ");
+  const std::size_t n = 37;
+  const auto a = test_angles(n, 11);
+  std::vector<double> q(4 * n), one(4), e(3 * n), e1(3);
+  euler_to_quaternions(s, a.data(), 1.0, q.data(), n);
+  quaternions_to_euler(s, q.data(), 1.0, e.data(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    euler_to_quaternions(s, a.data() + 3 * i, 1.0, one.data(), 1);
+    for (int k = 0; k < 4; ++k) ASSERT_EQ(one[k], q[4 * i + k]) << i;
+    quaternions_to_euler(s, q.data() + 4 * i, 1.0, e1.data(), 1);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(e1[k], e[3 * i + k]) << i;
+  }
+}
+
+TEST(EulerBatch, FloatUsesTheScalarPathExactly) {
+  const EulerSequence s("zxz");
+  const float a[6] = {0.3f, 1.2f, -2.0f, 3.1f, 0.0f, 0.5f};
+  float q[8];
+  euler_to_quaternions(s, a, 1.0f, q, 2);
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector4f ref = SO3f::from_euler(s, Eigen::Vector3f(a[3 * i], a[3 * i + 1], a[3 * i + 2])).xyzw();
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(q[4 * i + k], ref(k));
+  }
+}
+
+}  // namespace
