@@ -117,8 +117,8 @@ SAN_FLAGS      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-om
 # test_bad_input; `make test-asan ASAN_TARGETS=all` builds and runs everything.
 ASAN_TARGETS ?= test_so3 test_euler test_quaternion test_groups test_jacobians test_jet \
                 test_kinematics_rates test_kinematics_integration test_kinematics_twist \
-                test_frames test_g2o test_trajectory_io test_bad_input test_euler_batch \
-                test_euler_batch_libmvec
+                test_frames test_g2o test_trajectory_io test_bad_input test_batch_conversions \
+                test_batch_conversions_libmvec
 # Not run under the sanitizers: programs not built there (CTest's *_NOT_BUILT placeholders), the
 # install test (a CMake install and a consumer build) and the compile-fail tests (they run the
 # compiler, not kinema code).

@@ -15,6 +15,7 @@
 #include "kinema/rotation/euler_batch.hpp"
 #include "kinema/rotation/matrix.hpp"
 #include "kinema/rotation/quaternion.hpp"
+#include "kinema/rotation/rotvec_batch.hpp"
 #include "kinema/rotation/skew.hpp"
 #include "kinema/se2.hpp"
 #include "kinema/se3.hpp"

@@ -317,30 +317,50 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
   std::conditional_t<kWithAngle, LogResult, LogOnly> log_impl() const {
     using std::atan2;
     using std::sqrt;
-    Scalar w = q_.w();
-    Vector3 v = q_.vec();
-    if (value_of(w) < Real(0)) {
-      w = -w;
-      v = -v;
-    }
-    const Scalar n2 = v.squaredNorm();
-    const Real small = constants<Scalar>::small_angle;
-    if (value_of(n2) < Real(0.25) * small * small) {
-      const Scalar x = n2 / (w * w);
-      const Scalar factor = Scalar(2) / w * (Scalar(1) - x / Scalar(3) + x * x / Scalar(5));
+    const LogSteps p = log_steps(q_);
+    if (p.series) {
+      const Scalar factor = p.series_factor();
       if constexpr (kWithAngle)
-        return {factor * v, series::Angle<Scalar>(factor * factor * n2)};
+        return {factor * p.v, series::Angle<Scalar>(factor * factor * p.n2)};
       else
-        return {factor * v};
+        return {factor * p.v};
     }
-    const Scalar n = sqrt(n2);
-    const Scalar half = atan2(n, w);
+    const Scalar half = atan2(p.n, p.w);
     if constexpr (kWithAngle) {
-      const Scalar norm = sqrt(n2 + w * w);
-      return {(Scalar(2) * half / n) * v, series::Angle<Scalar>(Scalar(2) * half, n / norm, w / norm)};
+      const Scalar norm = sqrt(p.n2 + p.w * p.w);
+      return {p.from_half_angle(half), series::Angle<Scalar>(Scalar(2) * half, p.n / norm, p.w / norm)};
     } else {
-      return {(Scalar(2) * half / n) * v};
+      return {p.from_half_angle(half)};
     }
+  }
+
+ public:
+  // Log in steps (rotation/rotvec_batch.hpp evaluates the atan2s of a whole batch at once):
+  // log_steps chooses the sign of q (w ≥ 0) and the branch; below small_angle the series
+  // series_factor()·v applies, otherwise from_half_angle(atan2(n, w)) with n = ‖v‖.
+  struct LogSteps {
+    Scalar w;
+    Vector3 v;
+    Scalar n2, n;  // ‖v‖², and ‖v‖ when !series
+    bool series;
+    Scalar series_factor() const {
+      const Scalar x = n2 / (w * w);
+      return Scalar(2) / w * (Scalar(1) - x / Scalar(3) + x * x / Scalar(5));
+    }
+    Tangent from_half_angle(const Scalar& half) const { return (Scalar(2) * half / n) * v; }
+  };
+  static LogSteps log_steps(const QuaternionType& q) {
+    using std::sqrt;
+    LogSteps p{q.w(), q.vec(), Scalar(0), Scalar(0), false};
+    if (value_of(p.w) < Real(0)) {
+      p.w = -p.w;
+      p.v = -p.v;
+    }
+    p.n2 = p.v.squaredNorm();
+    const Real small = constants<Scalar>::small_angle;
+    p.series = value_of(p.n2) < Real(0.25) * small * small;
+    if (!p.series) p.n = sqrt(p.n2);
+    return p;
   }
 
  public:

@@ -105,43 +105,56 @@ struct SO3Ops {
         },
         src(m, 9));
   }
+  // The batched conversions of rotation/rotvec_batch.hpp and rotation/euler_batch.hpp (vector
+  // math over blocks), run per thread chunk. convert(begin, count) returns the first failing
+  // index of its chunk or −1; the error message is the core's, from `core_check` on that element.
+  template <class Convert, class CoreCheck>
+  static CheckResult run_batch_checked(std::size_t n, const Convert& convert, const CoreCheck& core_check) {
+    std::atomic<std::int64_t> bad{-1};
+    parallel_for_nogil(n, [&](std::size_t b, std::size_t e) {
+      const std::int64_t i = convert(b, e - b);
+      keep_lowest(bad, i < 0 ? i : static_cast<std::int64_t>(b) + i);
+    });
+    if (bad < 0) return {-1, std::string()};
+    try {
+      core_check(static_cast<std::size_t>(bad.load()));
+    } catch (const std::exception& ex) {
+      return {bad.load(), ex.what()};
+    }
+    return {bad.load(), "non-finite input"};
+  }
   static CheckResult from_rotvec(In<S> v, Out<S> out, double scale) {
-    return run_checked(
-        dst(out, 4),
-        [=](S* o, const S* p) {
-          store(G::from_rotation_vector(V3(VectorView<S, 3>(p)) * S(scale)).quaternion(), o);
+    const Src<S> a = src(v, 3);
+    const Dst<S> d = dst(out, 4);
+    require(a.n == d.n, "kinema._kinema: input batch does not match the output batch");
+    return run_batch_checked(
+        d.n,
+        [&](std::size_t b, std::size_t m) {
+          return rotation_vectors_to_quaternions(a.p + 3 * b, S(scale), d.p + 4 * b, m);
         },
-        src(v, 3));
+        [&](std::size_t i) { (void)G::from_rotation_vector(V3(VectorView<S, 3>(a.at(i))) * S(scale)); });
   }
+  // SciPy's as_rotvec takes the canonical quaternion first, which decides the sign of the axis at
+  // exactly π (w = 0); the core's log keeps q there. Same vector otherwise.
   static void as_rotvec(In<S> q, Out<S> out, double scale) {
-    // SciPy's as_rotvec takes the canonical quaternion first, which decides the sign of the
-    // axis at exactly π (w = 0); the core's log keeps q there. Same vector otherwise.
-    run(dst(out, 3),
-        [=](S* o, const S* p) {
-          Eigen::Matrix<S, 4, 1> c(p[0], p[1], p[2], p[3]);
-          if (canonical_flip(c)) c = -c;
-          VectorOut<S, 3>{o} = G::from_storage_unchecked(c).log() * S(scale);
-        },
-        src(q, 4));
+    const Src<S> a = src(q, 4);
+    const Dst<S> d = dst(out, 3);
+    require(a.n == d.n, "kinema._kinema: input batch does not match the output batch");
+    parallel_for_nogil(d.n, [&](std::size_t b, std::size_t e) {
+      quaternions_to_rotation_vectors(a.p + 4 * b, S(scale), d.p + 3 * b, e - b, /*scipy_sign_at_pi=*/true);
+    });
   }
-  // The batched conversions of rotation/euler_batch.hpp (vector math over blocks), per thread chunk.
   static CheckResult from_euler(const std::string& seq, In<S> angles, Out<S> out, double scale) {
     const EulerSequence sequence(seq);  // throws std::invalid_argument → ValueError
     const Src<S> a = src(angles, 3);
     const Dst<S> d = dst(out, 4);
     require(a.n == d.n, "kinema._kinema: input batch does not match the output batch");
-    std::atomic<std::int64_t> bad{-1};
-    parallel_for_nogil(d.n, [&](std::size_t b, std::size_t e) {
-      const std::int64_t i = euler_to_quaternions(sequence, a.p + 3 * b, S(scale), d.p + 4 * b, e - b);
-      keep_lowest(bad, i < 0 ? i : static_cast<std::int64_t>(b) + i);
-    });
-    if (bad < 0) return {-1, std::string()};
-    try {  // the core's message for that element
-      (void)G::from_euler(sequence, V3(VectorView<S, 3>(a.at(bad))) * S(scale));
-    } catch (const std::exception& ex) {
-      return {bad.load(), ex.what()};
-    }
-    return {bad.load(), "from_euler: non-finite angles"};
+    return run_batch_checked(
+        d.n,
+        [&](std::size_t b, std::size_t m) {
+          return euler_to_quaternions(sequence, a.p + 3 * b, S(scale), d.p + 4 * b, m);
+        },
+        [&](std::size_t i) { (void)G::from_euler(sequence, V3(VectorView<S, 3>(a.at(i))) * S(scale)); });
   }
   // Returns (number of elements in gimbal lock, first such index or −1). Angles are in the
   // core's canonical ranges (first and third in [−π, π]; SciPy may return −π where kinema

@@ -20,15 +20,15 @@ include(GoogleTest)
 
 kinema_add_test(test_so3 test_so3.cpp)
 kinema_add_test(test_euler test_euler.cpp)
-# The batched Euler conversions, with std:: math and (where glibc has it) with libmvec.
-kinema_add_test(test_euler_batch test_euler_batch.cpp)
+# The batched conversions (Euler angles, rotation vectors), with std:: math and (where glibc has it) with libmvec.
+kinema_add_test(test_batch_conversions test_batch_conversions.cpp)
 include(${PROJECT_SOURCE_DIR}/cmake/libmvec.cmake)
 if(KINEMA_HAVE_GLIBC_LIBMVEC)
-  kinema_add_test(test_euler_batch_libmvec test_euler_batch.cpp)
-  kinema_use_libmvec(test_euler_batch_libmvec)
+  kinema_add_test(test_batch_conversions_libmvec test_batch_conversions.cpp)
+  kinema_use_libmvec(test_batch_conversions_libmvec)
 else()
-  add_custom_target(test_euler_batch_libmvec)  # so that `--target test_euler_batch_libmvec` builds
-  kinema_skip_test(test_euler_batch_libmvec "glibc's libmvec with atan2/hypot (x86-64, glibc 2.35+) not found")
+  add_custom_target(test_batch_conversions_libmvec)  # so that `--target test_batch_conversions_libmvec` builds
+  kinema_skip_test(test_batch_conversions_libmvec "glibc's libmvec with atan2/hypot (x86-64, glibc 2.35+) not found")
 endif()
 kinema_add_test(test_quaternion test_quaternion.cpp)
 kinema_add_test(test_groups test_groups.cpp)

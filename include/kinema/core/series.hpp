@@ -49,6 +49,12 @@ struct Angle {
       : theta_sq(t * t), theta(t), half_sin(sin_half), half_cos(cos_half) {
     classify();
   }
+  // θ² and θ = sqrt(θ²) with sin(θ/2), cos(θ/2) evaluated elsewhere (batches, through
+  // core/vector_math.hpp): the same data as Angle(θ²) when those are std::sin/cos of θ/2.
+  Angle(const S& t2, const S& t, const S& sin_half, const S& cos_half)
+      : theta_sq(t2), theta(t), half_sin(sin_half), half_cos(cos_half) {
+    classify();
+  }
 
  private:
   void classify() {

@@ -1,7 +1,8 @@
-// rotation/euler_batch.hpp against the scalar conversions. Built twice (tests/cpp/CMakeLists.txt):
-// test_euler_batch with std:: math, where the batch must equal SO3::from_euler / quaternion_to_euler
-// to the last bit, and test_euler_batch_libmvec with KINEMA_USE_LIBMVEC (when glibc has it),
-// where glibc's vector routines may differ by a few ulp.
+// rotation/euler_batch.hpp and rotation/rotvec_batch.hpp against the scalar conversions. Built
+// twice (tests/cpp/CMakeLists.txt): test_batch_conversions with std:: math, where a batch must
+// equal SO3::from_euler / quaternion_to_euler / SO3::from_rotation_vector / SO3::log to the last
+// bit, and test_batch_conversions_libmvec with KINEMA_USE_LIBMVEC (when glibc has it), where
+// glibc's vector routines may differ by a few ulp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -130,6 +131,87 @@ TEST(EulerBatch, FloatUsesTheScalarPathExactly) {
   for (int i = 0; i < 2; ++i) {
     const Eigen::Vector4f ref = SO3f::from_euler(s, Eigen::Vector3f(a[3 * i], a[3 * i + 1], a[3 * i + 2])).xyzw();
     for (int k = 0; k < 4; ++k) EXPECT_EQ(q[4 * i + k], ref(k));
+  }
+}
+
+// Rotation vectors at the special angles of the exp/log tests (0, tiny, either side of the series
+// threshold 1e-4, near and at π, beyond π) and random ones, in random directions.
+std::vector<double> test_rotation_vectors(std::size_t n, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> normal(0, 1);
+  std::uniform_real_distribution<double> u(0, 3.5);
+  const double special[] = {0.0, 1e-300, 1e-12, 9.999e-5, 1.0001e-4, 1.0, M_PI - 1e-8, M_PI, M_PI + 1e-6, 2 * M_PI};
+  std::vector<double> v(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3d axis(normal(gen), normal(gen), normal(gen));
+    axis.normalize();
+    const double angle = i % 5 == 0 ? special[(i / 5) % 10] : u(gen);
+    Eigen::Map<Eigen::Vector3d>(v.data() + 3 * i) = angle * axis;
+  }
+  return v;
+}
+
+TEST(RotvecBatch, FromRotvecEqualsTheScalarExpAtSpecialAndRandomAngles) {
+  for (std::size_t n : {1u, 5u, 8u, 13u, 256u, 257u, 2000u}) {
+    const auto v = test_rotation_vectors(n, 31 + n);
+    std::vector<double> q(4 * n);
+    ASSERT_EQ(rotation_vectors_to_quaternions(v.data(), 1.0, q.data(), n), -1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector4d ref = SO3d::from_rotation_vector(Eigen::Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2])).xyzw();
+      for (int k = 0; k < 4; ++k) ASSERT_NEAR(q[4 * i + k], ref(k), kTol) << "n=" << n << " i=" << i;
+    }
+  }
+}
+
+TEST(RotvecBatch, AsRotvecEqualsTheScalarLogIncludingThetaPiAndNegativeW) {
+  const std::size_t n = 2000;
+  const auto v = test_rotation_vectors(n, 8);
+  std::vector<double> q(4 * n), back(3 * n);
+  rotation_vectors_to_quaternions(v.data(), 1.0, q.data(), n);
+  for (std::size_t i = 1; i < n; i += 3)  // the other sign of the same rotation
+    for (int k = 0; k < 4; ++k) q[4 * i + k] = -q[4 * i + k];
+  // θ = π exactly (w = 0), with a negative first component: the sign rule decides the axis.
+  const double pi_q[4] = {-0.6, 0.8, 0.0, 0.0};
+  for (int k = 0; k < 4; ++k) q[4 * 7 + k] = pi_q[k];
+  for (bool scipy : {false, true}) {
+    quaternions_to_rotation_vectors(q.data(), 1.0, back.data(), n, scipy);
+    for (std::size_t i = 0; i < n; ++i) {
+      Eigen::Vector4d c(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+      if (scipy && c(3) == 0 && c(0) < 0) c = -c;
+      const Eigen::Vector3d ref = SO3d::from_storage_unchecked(c).log();
+      for (int k = 0; k < 3; ++k) ASSERT_NEAR(back[3 * i + k], ref(k), kAngleTol) << "i=" << i << " scipy=" << scipy;
+    }
+    EXPECT_EQ(back[3 * 7] > 0, scipy) << "the axis at θ = π follows the sign rule only when asked";
+  }
+}
+
+TEST(RotvecBatch, TheFirstNonFiniteVectorIsReportedAndScaleApplies) {
+  const std::size_t n = 300;
+  auto v = test_rotation_vectors(n, 2);
+  v[3 * 260 + 1] = std::numeric_limits<double>::infinity();
+  std::vector<double> q(4 * n, -7.0);
+  EXPECT_EQ(rotation_vectors_to_quaternions(v.data(), 1.0, q.data(), n), 260);
+  EXPECT_NE(q[4 * 259 + 3], -7.0);
+  EXPECT_EQ(q[4 * 260 + 3], -7.0);
+  const double deg[3] = {0, 0, 90};
+  double q1[4], back[3];
+  EXPECT_EQ(rotation_vectors_to_quaternions(deg, M_PI / 180, q1, 1), -1);
+  EXPECT_NEAR(q1[2], std::sqrt(0.5), 1e-15);
+  quaternions_to_rotation_vectors(q1, 180 / M_PI, back, 1);
+  EXPECT_NEAR(back[2], 90.0, 1e-12);
+}
+
+TEST(RotvecBatch, AnElementsResultDoesNotDependOnItsPlaceInTheBatch) {
+  const std::size_t n = 29;
+  const auto v = test_rotation_vectors(n, 4);
+  std::vector<double> q(4 * n), one(4), r(3 * n), r1(3);
+  rotation_vectors_to_quaternions(v.data(), 1.0, q.data(), n);
+  quaternions_to_rotation_vectors(q.data(), 1.0, r.data(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    rotation_vectors_to_quaternions(v.data() + 3 * i, 1.0, one.data(), 1);
+    for (int k = 0; k < 4; ++k) ASSERT_EQ(one[k], q[4 * i + k]) << i;
+    quaternions_to_rotation_vectors(q.data() + 4 * i, 1.0, r1.data(), 1);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(r1[k], r[3 * i + k]) << i;
   }
 }
 
