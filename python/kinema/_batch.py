@@ -137,16 +137,28 @@ def raise_if_failed(result: Tuple[int, str], shape: Tuple[int, ...], what: str) 
         raise ValueError(f"{what}: {format_index(index, shape)}: {message}")
 
 
+def _batch_size(n: Any, what: str) -> int:
+    # An integer (not a bool, not a float such as 2.5 or inf, which int() would truncate or
+    # overflow on) that is not negative.
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)):
+        raise TypeError(f"{what}: expected a non-negative integer, got {n!r} of type {type(n).__name__}")
+    if n < 0:
+        raise ValueError(f"{what}: expected a non-negative integer, got {n}")
+    return int(n)
+
+
 def normalize_shape(num: Optional[int], shape: ShapeLike) -> Tuple[int, ...]:
     if num is not None and shape is not None:
         raise ValueError("Only one of `num` or `shape` can be specified.")
     if num is not None:
-        return (int(num),)
+        return (_batch_size(num, "num"),)
     if shape is None:
         return ()
-    if isinstance(shape, (int, np.integer)):
-        return (int(shape),)
-    return tuple(int(s) for s in shape)
+    if isinstance(shape, (int, np.integer)) and not isinstance(shape, (bool, np.bool_)):
+        return (_batch_size(shape, "shape"),)
+    if not isinstance(shape, (tuple, list)):
+        raise TypeError(f"shape: expected an integer or a tuple of integers, got {shape!r}")
+    return tuple(_batch_size(s, "shape") for s in shape)
 
 
 def _jacobian_side(jacobians: Any) -> Optional[str]:

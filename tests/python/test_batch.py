@@ -144,6 +144,23 @@ def test_bad_euler_sequences(seq):
         SO3.identity().as_euler(seq)
 
 
+@pytest.mark.parametrize("G", GROUPS)
+def test_batch_sizes_must_be_non_negative_integers(G):
+    # int() would truncate 2.5 to 2 (a silently wrong batch) and overflow on inf.
+    for bad in [2.5, float("inf"), float("nan"), True, "3", 1j]:
+        for make in (G.identity, G.random):
+            with pytest.raises(TypeError, match="non-negative integer"):
+                make(bad)
+            with pytest.raises(TypeError, match="non-negative integer"):
+                make(shape=(2, bad))
+    with pytest.raises(ValueError, match="non-negative integer, got -1"):
+        G.identity(-1)
+    with pytest.raises(TypeError, match="tuple of integers"):
+        G.random(shape=2.0)
+    assert G.identity(np.int64(3)).shape == (3,) and G.random(shape=[2, 0]).shape == (2, 0)
+    assert G.identity(0).shape == (0,)
+
+
 def test_wrong_shapes_are_value_errors():
     for f, arg in [(SO3.from_quat, [0, 0, 1]), (SO3.from_matrix, np.eye(4)), (SO3.from_rotvec, [1, 2]),
                    (SO3.from_mrp, np.zeros((2, 4))), (SO3.exp, np.zeros(4)), (SE3.exp, np.zeros(3)),

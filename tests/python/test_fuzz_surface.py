@@ -140,21 +140,12 @@ def _driver(target: str, examples: int) -> int:
     kw_values = st.one_of(st.booleans(), st.booleans(), st.none(), st.sampled_from(["left", "right", "both", None, 1e300, np.nan, -1.0, 0, 2, "x"]),
                           arrays())
 
-    # Findings reported to the owner of the Python package (issue 8), not yet fixed there: such a
-    # failure is printed as KNOWN and does not fail the test; once fixed, the entry must go (a
-    # known finding that no longer occurs is printed as such).
-    known = {
-        "SO2.__init__": "has no attribute '_p'",   # SO2() with no arguments builds an empty object
-        "SE2.__init__": "has no attribute '_p'",
-        "SE3.__init__": "has no attribute '_p'",
-        "SE3.from_rotation": "AttributeError",     # a non-SO3 argument: AttributeError, not TypeError
-        "SO3.approx_equal": "AttributeError",      # a non-SO3 `other`: AttributeError, not TypeError
-        **{f"LieGroup.{n}": "AttributeError" for n in [
-            "adjoint", "exp", "hat", "identity", "left_jacobian", "left_jacobian_inverse", "lie_bracket",
-            "right_jacobian", "right_jacobian_inverse", "generators", "vee"]},
-        "kinema.set_num_threads": "OverflowError",  # set_num_threads(inf): int(inf), not ValueError
-        **{f"{g}.{n}": "OverflowError" for g in ["SO3", "SE3", "SO2", "SE2"] for n in ["identity", "random"]},                        # the abstract base's classmethods
-    }
+    # Findings reported to the owner of the Python package and not yet fixed: label → text of the
+    # traceback. Such a failure is printed as KNOWN and does not fail the test; a known finding
+    # that no longer occurs is printed as such and its entry must go. Every finding so far is
+    # fixed (the list in the closing note of issue 8); identity/random(inf), the last, now raise
+    # TypeError (tests/python/test_batch.py).
+    known: dict = {}
     counts = collections.Counter()
     failures = []
     known_seen = []
