@@ -13,9 +13,11 @@ best of several repetitions. Not a test: nothing here asserts.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import re
+import subprocess
 import sys
 import time
 import timeit
@@ -53,11 +55,46 @@ def copy_bandwidth():
     return 2 * src.nbytes / t
 
 
+def conversion_data():
+    """The data main() draws (same generator, same order)."""
+    rng = np.random.default_rng(1)
+    qa = rng.normal(size=(N, 4))
+    rng.normal(size=(N, 4)), rng.normal(size=(N, 3))  # main's qb and v
+    a = SO3.from_quat(qa)
+    return a, rng.uniform(-3, 3, size=(N, 3)), a.as_rotvec()
+
+
+CONVERSIONS = {
+    "from_euler('xyz')": lambda a, ang, rv: SO3.from_euler("xyz", ang),
+    "as_euler('xyz')": lambda a, ang, rv: a.as_euler("xyz"),
+    "from_rotvec": lambda a, ang, rv: SO3.from_rotvec(rv),
+    "as_rotvec": lambda a, ang, rv: a.as_rotvec(),
+}
+
+
+def conversion_times():
+    a, ang, rv = conversion_data()
+    return {name: best(lambda f=f: f(a, ang, rv)) for name, f in CONVERSIONS.items()}
+
+
+def scalar_conversion_times():
+    """The conversions with KINEMA_VECTOR_MATH=scalar (std:: sin/cos/atan2/hypot), in a subprocess."""
+    env = dict(os.environ, KINEMA_VECTOR_MATH="scalar")
+    out = subprocess.run([sys.executable, __file__, "--conversions-only"], env=env, capture_output=True,
+                         text=True, check=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--write", action="store_true", help="update the table in bench/README.md")
     ap.add_argument("--threads", type=int, default=2, help="also time kinema with this many threads")
+    ap.add_argument("--conversions-only", action="store_true",
+                    help="print the four conversions' times as JSON (used for the scalar baseline)")
     args = ap.parse_args()
+    if args.conversions_only:
+        print(json.dumps(conversion_times()))
+        return
 
     rng = np.random.default_rng(1)
     qa = rng.normal(size=(N, 4))
@@ -80,6 +117,7 @@ def main():
         ("as_rotvec", N * (4 + 3) * d, lambda: a.as_rotvec(), lambda: ra.as_rotvec()),
         ("as_matrix", N * (4 + 9) * d, lambda: a.as_matrix(), lambda: ra.as_matrix()),
     ]
+    scalar = scalar_conversion_times() if kinema._kinema.vector_math != "scalar" else {}
     rows = []
     for name, nbytes, fk, fs in cases:
         floor = nbytes / bw
@@ -136,6 +174,16 @@ def main():
         lines.append("")
         lines.append(f"numpy-quaternion compose (`A * B` on quaternion arrays, N = 10⁶): {tq * 1e3:.2f} ms "
                      f"(kinema: {rows[0][3] * 1e3:.2f} ms).")
+    if scalar:
+        lines.append("")
+        lines.append(f"Vector math (`kinema._kinema.vector_math` = {kinema._kinema.vector_math!r}) against the "
+                     "same conversions with `KINEMA_VECTOR_MATH=scalar` (std:: sin/cos/atan2/hypot), same run:")
+        lines.append("")
+        lines.append("| conversion (N = 10⁶) | scalar | vector math | speed-up |")
+        lines.append("|---|---:|---:|---:|")
+        for name, mb, floor, tk, tk_mt, ts in rows:
+            if name in scalar:
+                lines.append(f"| {name} | {scalar[name] * 1e3:.2f} ms | {tk * 1e3:.2f} ms | {scalar[name] / tk:.1f}× |")
     lines.append("")
     lines.append("| single element (Python call) | kinema | SciPy | SciPy / kinema |")
     lines.append("|---|---:|---:|---:|")

@@ -279,6 +279,11 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
   // Exp(θ) from the precomputed angle data of θ (a building block for SE(3)).
   static SO3 exp_from_angle(const Tangent& theta, const series::Angle<Scalar>& a) {
     Scalar real, k;
+    exp_coefficients(a, real, k);
+    return SO3(QuaternionType(real, k * theta.x(), k * theta.y(), k * theta.z()));
+  }
+  // Exp(θ) = (real, k θ): real = cos(θ/2), k = sin(θ/2)/θ, or their series when θ is tiny.
+  static void exp_coefficients(const series::Angle<Scalar>& a, Scalar& real, Scalar& k) {
     if (a.tiny) {
       const Scalar& t2 = a.theta_sq;
       real = Scalar(1) - t2 / Scalar(8) + t2 * t2 / Scalar(384);
@@ -287,7 +292,6 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
       real = a.half_cos;
       k = a.half_sin / a.theta;
     }
-    return SO3(QuaternionType(real, k * theta.x(), k * theta.y(), k * theta.z()));
   }
 
   // Log(q) = 2 atan2(‖v‖, w) v/‖v‖ with the sign of q chosen so that w ≥ 0 (angle in [0, π]):
@@ -347,7 +351,8 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
       const Scalar x = n2 / (w * w);
       return Scalar(2) / w * (Scalar(1) - x / Scalar(3) + x * x / Scalar(5));
     }
-    Tangent from_half_angle(const Scalar& half) const { return (Scalar(2) * half / n) * v; }
+    Scalar half_angle_factor(const Scalar& half) const { return Scalar(2) * half / n; }
+    Tangent from_half_angle(const Scalar& half) const { return half_angle_factor(half) * v; }
   };
   static LogSteps log_steps(const QuaternionType& q) {
     using std::sqrt;

@@ -1,11 +1,14 @@
-// sin/cos, atan2 and hypot over arrays, for the batched conversions (rotation/euler_batch.hpp).
+// sin/cos, atan2 and hypot over arrays, for the batched conversions (rotation/euler_batch.hpp,
+// rotation/rotvec_batch.hpp).
 //
 // By default these loop over std::sin, std::cos, std::atan2 and std::hypot, so results equal the
 // scalar core's. Compiled with KINEMA_USE_LIBMVEC (x86-64 with glibc ≥ 2.35; link with -lmvec)
 // the double versions call glibc's vector math library instead, 8 lanes on CPUs with AVX-512F and
-// 4 with AVX2 (chosen once at run time), which is 5–8× faster per element. glibc documents those
+// 4 with AVX2 (chosen once at run time; KINEMA_VECTOR_MATH=scalar in the environment keeps the
+// std:: loops), which is 5–8× faster per element. glibc documents those
 // routines to within 4 ulp (glibc manual, "Known Maximum Errors in Math Functions"; measured here
-// within 1 ulp against std:: on 3·10⁶ arguments in [−3.2, 3.2]); they keep IEEE special values
+// against std:: on 3·10⁶ arguments in [−3.2, 3.2]: sin/cos within 3.4e-16, atan2 within 4.5e-16);
+// they keep IEEE special values
 // (NaN in, NaN out; atan2's signed zeros). A tail shorter than the vector width is padded and
 // goes through the same routine, so an element's result does not depend on its place in a batch.
 // float stays scalar.
@@ -18,6 +21,9 @@
     (defined(__GNUC__) || defined(__clang__))
 #define KINEMA_HAVE_LIBMVEC 1
 #include <immintrin.h>
+
+#include <cstdlib>
+#include <string_view>
 
 // glibc's vector ABI (libmvec): _ZGV{d: AVX2, e: AVX-512}N{lanes}{v per argument}_{name}.
 extern "C" {
@@ -56,8 +62,12 @@ namespace detail {
 
 enum class Isa { scalar, avx2, avx512 };
 
+// The widest instruction set the CPU has; KINEMA_VECTOR_MATH=scalar in the environment (read once)
+// selects the std:: loops instead, e.g. to reproduce the scalar core's results bit for bit.
 inline Isa isa() {
   static const Isa best = [] {
+    if (const char* env = std::getenv("KINEMA_VECTOR_MATH"); env && std::string_view(env) == "scalar")
+      return Isa::scalar;
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx512f")) return Isa::avx512;
     if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return Isa::avx2;

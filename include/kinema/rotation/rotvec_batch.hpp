@@ -44,10 +44,13 @@ std::int64_t rotation_vectors_to_quaternions(const S* v, S scale, S* xyzw, std::
     }
     vector_math::sincos(half, sh, ch, m);
     for (std::size_t e = 0; e < m; ++e) {
-      const V3 x = Eigen::Map<const V3>(v + 3 * (b + e)) * scale;
       const series::Angle<S> a(t2[e], t[e], sh[e], ch[e]);
-      const SO3<S> R = a.tiny ? SO3<S>::exp_from_angle(x, series::Angle<S>(t2[e])) : SO3<S>::exp_from_angle(x, a);
-      Eigen::Map<Eigen::Matrix<S, 4, 1>>(xyzw + 4 * (b + e)) = R.storage();
+      S real, k;  // Exp = (real, k x), as SO3::exp_from_angle (scalars straight to the output)
+      SO3<S>::exp_coefficients(a.tiny ? series::Angle<S>(t2[e]) : a, real, k);
+      const S* x = v + 3 * (b + e);
+      S* o = xyzw + 4 * (b + e);
+      for (int c = 0; c < 3; ++c) o[c] = k * (x[c] * scale);
+      o[3] = real;
     }
     if (bad >= 0) return bad;
   }
@@ -77,9 +80,8 @@ void quaternions_to_rotation_vectors(const S* xyzw, S scale, S* v, std::size_t n
     }
     vector_math::atan2(num, den, half, m);
     for (std::size_t e = 0; e < m; ++e) {
-      const typename G::Tangent tau =
-          steps[e].series ? typename G::Tangent(steps[e].series_factor() * steps[e].v) : steps[e].from_half_angle(half[e]);
-      for (int k = 0; k < 3; ++k) v[3 * (b + e) + k] = tau(k) * scale;
+      const S f = steps[e].series ? steps[e].series_factor() : steps[e].half_angle_factor(half[e]);
+      for (int k = 0; k < 3; ++k) v[3 * (b + e) + k] = (f * steps[e].v(k)) * scale;
     }
   }
 }
