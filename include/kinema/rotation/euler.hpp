@@ -173,8 +173,9 @@ KINEMA_ALWAYS_INLINE std::array<S, 4> euler_abcd(const EulerAxes& ax, const Eige
 // Sets *gimbal_lock when the middle angle is within Constants::gimbal_lock_tolerance of its
 // singular value.
 template <class S>
-KINEMA_ALWAYS_INLINE Eigen::Matrix<S, 3, 1> euler_from_half_angles(const EulerAxes& ax, const S& middle_half, const S& half_sum,
-                                               const S& half_diff, bool* gimbal_lock = nullptr) {
+KINEMA_ALWAYS_INLINE Eigen::Matrix<S, 3, 1> euler_from_half_angles(const EulerAxes& ax, const S& middle_half,
+                                                                    const S& half_sum, const S& half_diff,
+                                                                    bool* gimbal_lock = nullptr) {
   using Real = real_t<S>;
   const Real pi = pi_v<Real>;
   S middle = S(2) * middle_half;  // in [0, π]
