@@ -116,7 +116,7 @@ FUZZ_SMOKE_PARALLEL ?= 4
 SAN_FLAGS      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 # Built and run under the sanitizers: every test program except the four heaviest compiles
 # (test_accuracy: the 50-digit oracle; test_jacobians_jet, test_ceres_residuals and test_pgo:
-# Ceres templates; 280 s of compiling together), which keeps `make test` inside CI's 20 minutes
+# Ceres templates; 280 s of compiling together at -O1), which keeps `make test` inside CI's 20 minutes
 # on 2 cores. The code they
 # cover is exercised under the sanitizers by test_groups, test_jacobians, test_jet and
 # test_bad_input; `make test-asan ASAN_TARGETS=all` builds and runs everything.

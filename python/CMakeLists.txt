@@ -17,8 +17,8 @@ target_link_libraries(_kinema PRIVATE kinema::kinema)
 target_include_directories(_kinema PRIVATE ${Python_NumPy_INCLUDE_DIRS})
 # -fno-math-errno lets sqrt inline (results are unchanged; errno is never read).
 target_compile_options(_kinema PRIVATE -Wall -Wextra -fno-math-errno)
-# Batched Euler conversions through glibc's vector math library (core/vector_math.hpp), where
-# glibc has its atan2/hypot variants (2.35+, x86-64).
+# Batched Euler and rotation-vector conversions through glibc's vector math library
+# (core/vector_math.hpp), where glibc has its atan2/hypot variants (2.35+, x86-64).
 include(${PROJECT_SOURCE_DIR}/cmake/libmvec.cmake)
 kinema_use_libmvec(_kinema)
 install(TARGETS _kinema LIBRARY DESTINATION kinema COMPONENT python)
