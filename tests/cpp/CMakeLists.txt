@@ -26,6 +26,9 @@ include(${PROJECT_SOURCE_DIR}/cmake/libmvec.cmake)
 if(KINEMA_HAVE_GLIBC_LIBMVEC)
   kinema_add_test(test_batch_conversions_libmvec test_batch_conversions.cpp)
   kinema_use_libmvec(test_batch_conversions_libmvec)
+  # Again with the AVX2 routines (the default is the widest the CPU has, AVX-512 on some).
+  gtest_discover_tests(test_batch_conversions_libmvec TEST_SUFFIX .avx2 DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT KINEMA_VECTOR_MATH=avx2)
 else()
   add_custom_target(test_batch_conversions_libmvec)  # so that `--target test_batch_conversions_libmvec` builds
   kinema_skip_test(test_batch_conversions_libmvec "glibc's libmvec with atan2/hypot (x86-64, glibc 2.35+) not found")

@@ -62,16 +62,18 @@ namespace detail {
 
 enum class Isa { scalar, avx2, avx512 };
 
-// The widest instruction set the CPU has; KINEMA_VECTOR_MATH=scalar in the environment (read once)
-// selects the std:: loops instead, e.g. to reproduce the scalar core's results bit for bit.
+// The widest instruction set the CPU has. KINEMA_VECTOR_MATH in the environment (read once)
+// narrows it: "scalar" selects the std:: loops, e.g. to reproduce the scalar core's results bit
+// for bit; "avx2" the AVX2 routines where the CPU has them (the tests run both widths).
 inline Isa isa() {
   static const Isa best = [] {
-    if (const char* env = std::getenv("KINEMA_VECTOR_MATH"); env && std::string_view(env) == "scalar")
-      return Isa::scalar;
+    const char* env = std::getenv("KINEMA_VECTOR_MATH");
+    const std::string_view want = env ? env : "";
+    if (want == "scalar") return Isa::scalar;
     __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f")) return Isa::avx512;
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return Isa::avx2;
-    return Isa::scalar;
+    const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    if (__builtin_cpu_supports("avx512f") && want != "avx2") return Isa::avx512;
+    return avx2 ? Isa::avx2 : Isa::scalar;
   }();
   return best;
 }
