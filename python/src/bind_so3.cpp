@@ -106,33 +106,33 @@ struct SO3Ops {
         src(m, 9));
   }
   // The batched conversions of rotation/rotvec_batch.hpp and rotation/euler_batch.hpp (vector
-  // math over blocks), run per thread chunk. convert(begin, count) returns the first failing
-  // index of its chunk or −1; the error message is the core's, from `core_check` on that element.
+  // math over blocks) map n elements of k_in scalars to n of k_out, run per thread chunk.
+  // convert(in, out, count) returns the first failing index of its chunk or −1; the error message
+  // is the core's, from `core_check` on that element's input.
   template <class Convert, class CoreCheck>
-  static CheckResult run_batch_checked(std::size_t n, const Convert& convert, const CoreCheck& core_check) {
+  static CheckResult run_batch_checked(const In<S>& in, std::size_t k_in, Out<S>& out, std::size_t k_out,
+                                       const Convert& convert, const CoreCheck& core_check) {
+    const Src<S> a = src(in, k_in);
+    const Dst<S> d = dst(out, k_out);
+    require(a.n == d.n, "kinema._kinema: input batch does not match the output batch");
     std::atomic<std::int64_t> bad{-1};
-    parallel_for_nogil(n, [&](std::size_t b, std::size_t e) {
-      const std::int64_t i = convert(b, e - b);
+    parallel_for_nogil(d.n, [&](std::size_t b, std::size_t e) {
+      const std::int64_t i = convert(a.p + k_in * b, d.p + k_out * b, e - b);
       keep_lowest(bad, i < 0 ? i : static_cast<std::int64_t>(b) + i);
     });
     if (bad < 0) return {-1, std::string()};
     try {
-      core_check(static_cast<std::size_t>(bad.load()));
+      core_check(a.at(static_cast<std::size_t>(bad.load())));
     } catch (const std::exception& ex) {
       return {bad.load(), ex.what()};
     }
     return {bad.load(), "non-finite input"};
   }
   static CheckResult from_rotvec(In<S> v, Out<S> out, double scale) {
-    const Src<S> a = src(v, 3);
-    const Dst<S> d = dst(out, 4);
-    require(a.n == d.n, "kinema._kinema: input batch does not match the output batch");
     return run_batch_checked(
-        d.n,
-        [&](std::size_t b, std::size_t m) {
-          return rotation_vectors_to_quaternions(a.p + 3 * b, S(scale), d.p + 4 * b, m);
-        },
-        [&](std::size_t i) { (void)G::from_rotation_vector(V3(VectorView<S, 3>(a.at(i))) * S(scale)); });
+        v, 3, out, 4,
+        [&](const S* x, S* q, std::size_t m) { return rotation_vectors_to_quaternions(x, S(scale), q, m); },
+        [&](const S* x) { (void)G::from_rotation_vector(V3(VectorView<S, 3>(x)) * S(scale)); });
   }
   // SciPy's as_rotvec takes the canonical quaternion first, which decides the sign of the axis at
   // exactly π (w = 0); the core's log keeps q there. Same vector otherwise.
@@ -146,15 +146,10 @@ struct SO3Ops {
   }
   static CheckResult from_euler(const std::string& seq, In<S> angles, Out<S> out, double scale) {
     const EulerSequence sequence(seq);  // throws std::invalid_argument → ValueError
-    const Src<S> a = src(angles, 3);
-    const Dst<S> d = dst(out, 4);
-    require(a.n == d.n, "kinema._kinema: input batch does not match the output batch");
     return run_batch_checked(
-        d.n,
-        [&](std::size_t b, std::size_t m) {
-          return euler_to_quaternions(sequence, a.p + 3 * b, S(scale), d.p + 4 * b, m);
-        },
-        [&](std::size_t i) { (void)G::from_euler(sequence, V3(VectorView<S, 3>(a.at(i))) * S(scale)); });
+        angles, 3, out, 4,
+        [&](const S* x, S* q, std::size_t m) { return euler_to_quaternions(sequence, x, S(scale), q, m); },
+        [&](const S* x) { (void)G::from_euler(sequence, V3(VectorView<S, 3>(x)) * S(scale)); });
   }
   // Returns (number of elements in gimbal lock, first such index or −1). Angles are in the
   // core's canonical ranges (first and third in [−π, π]; SciPy may return −π where kinema

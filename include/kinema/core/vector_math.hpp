@@ -40,6 +40,9 @@ __m512d _ZGVeN8vv_hypot(__m512d, __m512d);
 
 namespace kinema::vector_math {
 
+// Elements per block in the batched conversions: their buffers of a few arrays stay in L1.
+constexpr std::size_t kBlock = 256;
+
 // ---- the portable reference: std:: per element -------------------------------------------------
 template <class S>
 void sincos(const S* x, S* s, S* c, std::size_t n) {

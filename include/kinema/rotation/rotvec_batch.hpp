@@ -16,16 +16,12 @@
 
 namespace kinema {
 
-namespace detail {
-constexpr std::size_t kRotvecBlock = 256;  // elements per block: the buffers stay in L1
-}
-
 // Quaternions of Exp(v_i · scale). Returns the index of the first element with a non-finite
 // component, or −1; the quaternions of elements before it are written, later ones are not.
 template <class S>
 std::int64_t rotation_vectors_to_quaternions(const S* v, S scale, S* xyzw, std::size_t n) {
   using V3 = Eigen::Matrix<S, 3, 1>;
-  constexpr std::size_t B = detail::kRotvecBlock;
+  constexpr std::size_t B = vector_math::kBlock;
   S t2[B], t[B], half[B], sh[B], ch[B];
   for (std::size_t b = 0; b < n; b += B) {
     std::size_t m = std::min(B, n - b);
@@ -38,15 +34,14 @@ std::int64_t rotation_vectors_to_quaternions(const S* v, S scale, S* xyzw, std::
         break;
       }
       t2[e] = x.squaredNorm();
-      // The tiny ones use the series of SO3::exp_from_angle: their sincos is computed but unused.
       t[e] = std::sqrt(t2[e]);
       half[e] = t[e] / S(2);
     }
     vector_math::sincos(half, sh, ch, m);
     for (std::size_t e = 0; e < m; ++e) {
-      const series::Angle<S> a(t2[e], t[e], sh[e], ch[e]);
-      S real, k;  // Exp = (real, k x), as SO3::exp_from_angle (scalars straight to the output)
-      SO3<S>::exp_coefficients(a.tiny ? series::Angle<S>(t2[e]) : a, real, k);
+      S real, k;  // Exp = (real, k x), as SO3::exp_from_angle (scalars straight to the output);
+                  // tiny angles take the series in θ² and ignore the sincos
+      SO3<S>::exp_coefficients(series::Angle<S>(t2[e], t[e], sh[e], ch[e]), real, k);
       const S* x = v + 3 * (b + e);
       S* o = xyzw + 4 * (b + e);
       for (int c = 0; c < 3; ++c) o[c] = k * (x[c] * scale);
@@ -63,7 +58,7 @@ std::int64_t rotation_vectors_to_quaternions(const S* v, S scale, S* xyzw, std::
 template <class S>
 void quaternions_to_rotation_vectors(const S* xyzw, S scale, S* v, std::size_t n, bool scipy_sign_at_pi = false) {
   using G = SO3<S>;
-  constexpr std::size_t B = detail::kRotvecBlock;
+  constexpr std::size_t B = vector_math::kBlock;
   typename G::LogSteps steps[B];
   S num[B], den[B], half[B];
   for (std::size_t b = 0; b < n; b += B) {
