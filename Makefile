@@ -98,9 +98,10 @@ clean:
 	rm -rf $(BUILD) build-py
 
 # ---- Reliability (issue 8): sanitizers and fuzzing (fuzz/, tests/cpp/test_bad_input.cpp) -------
-# `make test-asan`: the C++ test suite built with AddressSanitizer + UndefinedBehaviorSanitizer
-# (any report fails) in build-asan/, tests and library only, at -O0: it compiles in 240 s instead
-# of 390 s at -O1 on 2 cores and its tests take 60 s instead of 35. `make fuzz` builds the
+# `make test-asan`: the whole C++ test suite (every test program and the `kinema` program that
+# the kinema_pgo_cli test runs) built with AddressSanitizer + UndefinedBehaviorSanitizer (any
+# report fails) in build-asan/, at -O0, which compiles in about 60 % of the time of -O1 (the
+# tests then run longer, but for less time than that saves). `make fuzz` builds the
 # libFuzzer targets (clang) in build-fuzz/; `make fuzz-smoke` runs each for FUZZ_SMOKE_S seconds
 # (both run by `make test`); `make fuzz-long` runs each for FUZZ_LONG_RUNS executions at low
 # priority (fuzz/README.md).
@@ -114,16 +115,12 @@ FUZZ_PARALLEL  ?= 2
 # The smoke runs are timed (FUZZ_SMOKE_S each), so all four run at once and share the cores.
 FUZZ_SMOKE_PARALLEL ?= 4
 SAN_FLAGS      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-# Built and run under the sanitizers: every test program except the four heaviest compiles
-# (test_accuracy: the 50-digit oracle; test_jacobians_jet, test_ceres_residuals and test_pgo:
-# Ceres templates; 280 s of compiling together at -O1), which keeps `make test` inside CI's 20 minutes
-# on 2 cores. The code they
-# cover is exercised under the sanitizers by test_groups, test_jacobians, test_jet and
-# test_bad_input; `make test-asan ASAN_TARGETS=all` builds and runs everything.
-ASAN_TARGETS ?= test_so3 test_euler test_quaternion test_groups test_jacobians test_jet \
-                test_kinematics_rates test_kinematics_integration test_kinematics_twist \
-                test_frames test_g2o test_trajectory_io test_bad_input test_batch_conversions \
-                test_batch_conversions_libmvec
+# Built and run under the sanitizers: every test program (ASAN_TARGETS names a subset to build).
+# The long random loops of the tests run at KINEMA_TEST_SAMPLE_SCALE of their length
+# (tests/cpp/test_support.hpp): test_accuracy's 10⁶ rotations against the 50-digit oracle alone
+# would take 200 s at -O0 under the sanitizers; the normal build runs them in full.
+ASAN_TARGETS ?= all
+ASAN_SAMPLE_SCALE ?= 0.05
 # Not run under the sanitizers: programs not built there (CTest's *_NOT_BUILT placeholders), the
 # install test (a CMake install and a consumer build) and the compile-fail tests (they run the
 # compiler, not kinema code).
@@ -131,15 +128,16 @@ ASAN_CTEST_EXCLUDE ?= (_NOT_BUILT$$|^install_and_consume$$|^compile_fail\.)
 
 .PHONY: test-asan fuzz fuzz-smoke fuzz-long
 
-$(ASAN_BUILD)/build.ninja:
+# Reconfigured when this Makefile changes, since the flags above are set here.
+$(ASAN_BUILD)/build.ninja: Makefile
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Asan -DCMAKE_CXX_FLAGS_ASAN="-O0 -g0 $(SAN_FLAGS)" \
-	  -DCMAKE_EXE_LINKER_FLAGS_ASAN="$(SAN_FLAGS)" -DKINEMA_BUILD_EXAMPLES=OFF -DKINEMA_BUILD_APPS=OFF \
+	  -DCMAKE_EXE_LINKER_FLAGS_ASAN="$(SAN_FLAGS)" -DKINEMA_BUILD_EXAMPLES=OFF -DKINEMA_BUILD_APPS=ON \
 	  -DKINEMA_BUILD_BENCHMARKS=OFF
 
 test-asan: deps $(ASAN_BUILD)/build.ninja
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target $(ASAN_TARGETS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -E '$(ASAN_CTEST_EXCLUDE)'
+	  KINEMA_TEST_SAMPLE_SCALE=$(ASAN_SAMPLE_SCALE) ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -E '$(ASAN_CTEST_EXCLUDE)'
 
 $(FUZZ_BUILD)/build.ninja:
 	cmake -S fuzz -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_COMPILER=clang++-14

@@ -89,7 +89,7 @@ TEST(Accuracy, SO3SweepOfSpecialAngles) {
   Worst worst;
   for (double a : test::special_angles()) {
     Worst here;
-    for (int k = 0; k < 2000; ++k) measure(test::random_unit_vector<double>(rng) * a, here);
+    for (int k = 0, n = test::sample_count(2000); k < n; ++k) measure(test::random_unit_vector<double>(rng) * a, here);
     for (int axis = 0; axis < 3; ++axis) measure(Eigen::Vector3d::Unit(axis) * a, here);
     char label[64];
     std::snprintf(label, sizeof label, "theta = %.17g", a);
@@ -140,7 +140,8 @@ TEST(Accuracy, SO3MillionRandomRotations) {
   auto rng = test::make_rng(42);
   Worst worst;
   // Round trips on 10⁶ uniform rotations; the 50-digit oracle on every 10th of them.
-  for (int i = 0; i < 1000000; ++i) {
+  const int n = test::sample_count(1000000);
+  for (int i = 0; i < n; ++i) {
     const SO3d R = SO3d::random(rng);
     const Eigen::Vector3d v = R.log();
     if (i % 10 == 0) {
@@ -156,7 +157,7 @@ TEST(Accuracy, SO3MillionRandomRotations) {
     if (v.norm() > kPi - 1e-6) d = std::min(d, (v2 + v).cwiseAbs().maxCoeff());
     worst.log_exp = std::max(worst.log_exp, d);
   }
-  worst.print("1e6 random rotations");
+  worst.print((std::to_string(n) + " random rotations").c_str());
   EXPECT_LT(worst.exp_err, 1e-15);
   EXPECT_LT(worst.log_err, 1e-15);
   EXPECT_LT(worst.log_exp, 1e-15);
@@ -203,7 +204,7 @@ TEST(Accuracy, SE3SweepAgainstOracle) {
   for (double a : test::special_angles()) {
     for (double tr : {1e-6, 1e-3, 1.0, 1e3, 1e6}) {
       PoseWorst here;
-      for (int k = 0; k < 300; ++k) {
+      for (int k = 0, n = test::sample_count(300); k < n; ++k) {
         const Eigen::Vector3d w = test::random_unit_vector<double>(rng) * a;
         const Eigen::Vector3d u = test::random_unit_vector<double>(rng) * tr;
         Eigen::Matrix<double, 6, 1> tau;
@@ -238,7 +239,7 @@ TEST(Accuracy, SE2SweepAgainstOracle) {
   PoseWorst worst;
   for (double a : test::special_angles()) {
     for (double tr : {1e-6, 1e-3, 1.0, 1e3, 1e6}) {
-      for (int k = 0; k < 300; ++k) {
+      for (int k = 0, n = test::sample_count(300); k < n; ++k) {
         const double th = (k % 2 ? a : -a);
         const double phi = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
         const Eigen::Vector3d tau(tr * std::cos(phi), tr * std::sin(phi), th);
@@ -363,7 +364,7 @@ TEST(Accuracy, ClosedFormJacobiansAgainstOracle) {
   double so3 = 0, se3 = 0, q = 0, se2 = 0;
   std::vector<double> angles{1e-12, 1e-8, 1e-6, 1e-4, 1e-2, 1, kPi / 2, kPi - 1e-4, kPi - 1e-8};
   std::uniform_real_distribution<double> U(0, kPi);
-  for (int i = 0; i < 300; ++i) angles.push_back(U(rng));
+  for (int i = 0, n = test::sample_count(300); i < n; ++i) angles.push_back(U(rng));
   for (size_t i = 0; i < angles.size(); ++i) {
     const double a = angles[i];
     double s3 = 0, e3 = 0, qq = 0, e2 = 0;

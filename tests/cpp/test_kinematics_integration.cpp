@@ -154,7 +154,7 @@ TEST(AttitudeIntegration, ConingConvergenceOrderFromSamples) {
 TEST(AttitudeIntegration, MillionStepsKeepTheQuaternionNormWithin1e12) {
   Coning c;
   c.kappa = 0;  // plain coning at 1 Hz for 100 s (a chirp would reach 300 rad/s)
-  const int steps = 1000000;
+  const int steps = test::sample_count(1000000);  // 10⁶ unless scaled down (test_support.hpp)
   const double dt = 1e-4;
   double worst_exp = 0, worst_rk4 = 0;
   SO3d Re = c.attitude(0), Rr = c.attitude(0);
@@ -166,12 +166,12 @@ TEST(AttitudeIntegration, MillionStepsKeepTheQuaternionNormWithin1e12) {
     worst_exp = std::max(worst_exp, std::abs(Re.quaternion().norm() - 1));
     worst_rk4 = std::max(worst_rk4, std::abs(Rr.quaternion().norm() - 1));
   }
-  std::cout << "[ norms  ] after 1e6 steps: max | |q| - 1 | exponential " << worst_exp << ", rk4 " << worst_rk4
+  std::cout << "[ norms  ] after " << steps << " steps: max | |q| - 1 | exponential " << worst_exp << ", rk4 " << worst_rk4
             << "; final error vs truth: exponential " << Re.minus(c.attitude(steps * dt)).norm() << ", rk4 "
             << Rr.minus(c.attitude(steps * dt)).norm() << " rad\n";
   EXPECT_LT(worst_exp, 1e-12);
   EXPECT_LT(worst_rk4, 1e-12);
-  // And through the trajectory API (midpoint), 10⁶ steps at once.
+  // And through the trajectory API (midpoint), all the steps at once.
   const auto t = uniform_times(0, steps * dt, steps);
   std::vector<Eigen::Vector3d> w(t.size());
   for (std::size_t k = 0; k < t.size(); ++k) w[k] = c.body_rate(t[k]);

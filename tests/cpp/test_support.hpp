@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -58,6 +61,24 @@ Eigen::Matrix<S, 3, 1> random_unit_vector(std::mt19937_64& rng) {
     v = Eigen::Vector3d(n(rng), n(rng), n(rng));
   } while (v.norm() < 1e-3);
   return (v / v.norm()).cast<S>();
+}
+
+// The length of a long random loop: n, times KINEMA_TEST_SAMPLE_SCALE when that is set (a number in
+// (0, 1]; at least 1 sample). `make test-asan` sets 0.05: there -O0 and the instrumentation make each
+// sample 10-50 times slower, and what the run looks for is memory errors and undefined behaviour,
+// which the special points (never scaled) and a few thousand random samples reach as well.
+inline int sample_count(int n) {
+  static const double scale = [] {
+    const char* text = std::getenv("KINEMA_TEST_SAMPLE_SCALE");
+    if (text == nullptr || *text == '\0') return 1.0;
+    char* end = nullptr;
+    const double value = std::strtod(text, &end);
+    if (*end != '\0' || !(value > 0 && value <= 1))
+      throw std::invalid_argument(std::string("KINEMA_TEST_SAMPLE_SCALE must be a number in (0, 1], got \"") +
+                                  text + "\"");
+    return value;
+  }();
+  return std::max(1, static_cast<int>(std::lround(n * scale)));
 }
 
 template <class A, class B>
