@@ -1,6 +1,6 @@
-# kinema_use_libmvec(target [RESULT var]): compiles `target` with KINEMA_USE_LIBMVEC and links
-# glibc's vector math library when glibc has the variants core/vector_math.hpp calls (x86-64,
-# glibc 2.35+: atan2 and hypot); sets `var` to whether it did.
+# kinema_use_libmvec(target): compiles `target` with KINEMA_USE_LIBMVEC and links glibc's vector
+# math library when glibc has the variants core/vector_math.hpp calls (x86-64, glibc 2.35+: atan2
+# and hypot; KINEMA_HAVE_GLIBC_LIBMVEC says whether it does).
 include_guard(GLOBAL)
 include(CheckCXXSourceCompiles)
 set(CMAKE_REQUIRED_LIBRARIES mvec)
@@ -15,12 +15,8 @@ __attribute__((target(\"avx2\"))) int main() {
 unset(CMAKE_REQUIRED_LIBRARIES)
 
 function(kinema_use_libmvec target)
-  cmake_parse_arguments(ARG "" "RESULT" "" ${ARGN})
   if(KINEMA_HAVE_GLIBC_LIBMVEC)
     target_compile_definitions(${target} PRIVATE KINEMA_USE_LIBMVEC=1)
     target_link_libraries(${target} PRIVATE mvec)
-  endif()
-  if(ARG_RESULT)
-    set(${ARG_RESULT} ${KINEMA_HAVE_GLIBC_LIBMVEC} PARENT_SCOPE)
   endif()
 endfunction()

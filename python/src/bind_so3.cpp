@@ -114,7 +114,7 @@ struct SO3Ops {
                                        const Convert& convert, const CoreCheck& core_check) {
     const Src<S> a = src(in, k_in);
     const Dst<S> d = dst(out, k_out);
-    require(a.n == d.n, "kinema._kinema: input batch does not match the output batch");
+    check_exact_count(a, d.n);
     std::atomic<std::int64_t> bad{-1};
     parallel_for_nogil(d.n, [&](std::size_t b, std::size_t e) {
       const std::int64_t i = convert(a.p + k_in * b, d.p + k_out * b, e - b);
@@ -139,7 +139,7 @@ struct SO3Ops {
   static void as_rotvec(In<S> q, Out<S> out, double scale) {
     const Src<S> a = src(q, 4);
     const Dst<S> d = dst(out, 3);
-    require(a.n == d.n, "kinema._kinema: input batch does not match the output batch");
+    check_exact_count(a, d.n);
     parallel_for_nogil(d.n, [&](std::size_t b, std::size_t e) {
       quaternions_to_rotation_vectors(a.p + 4 * b, S(scale), d.p + 3 * b, e - b, /*scipy_sign_at_pi=*/true);
     });
@@ -159,7 +159,7 @@ struct SO3Ops {
     const EulerSequence sequence(seq);
     const Src<S> s = src(q, 4);
     const Dst<S> d = dst(out, 3);
-    require(s.n == d.n, "kinema._kinema: input batch does not match the output batch");
+    check_exact_count(s, d.n);
     std::atomic<std::int64_t> locks{0};
     std::atomic<std::int64_t> first{-1};
     parallel_for_nogil(d.n, [&](std::size_t b, std::size_t e) {

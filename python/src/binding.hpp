@@ -127,6 +127,11 @@ template <class S>
 void check_count(const Src<S>& s, std::size_t n) {
   require(s.n == n || s.n == 1, "kinema._kinema: input batch does not match the output batch");
 }
+// The same for kernels that read their input as one contiguous array (no broadcast single element).
+template <class S>
+void check_exact_count(const Src<S>& s, std::size_t n) {
+  require(s.n == n, "kinema._kinema: input batch does not match the output batch");
+}
 
 // Runs f(out_i, in_i...) over the batch; f must not throw.
 template <class S, class F, class... Ins>

@@ -30,7 +30,6 @@ if(KINEMA_HAVE_GLIBC_LIBMVEC)
   gtest_discover_tests(test_batch_conversions_libmvec TEST_SUFFIX .avx2 DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT KINEMA_VECTOR_MATH=avx2)
 else()
-  add_custom_target(test_batch_conversions_libmvec)  # so that `--target test_batch_conversions_libmvec` builds
   kinema_skip_test(test_batch_conversions_libmvec "glibc's libmvec with atan2/hypot (x86-64, glibc 2.35+) not found")
 endif()
 kinema_add_test(test_quaternion test_quaternion.cpp)

@@ -7,6 +7,7 @@
 // Arrays are contiguous: rotation vectors n×3, quaternions n×4 in (x, y, z, w) order.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
