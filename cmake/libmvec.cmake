@@ -6,7 +6,7 @@ include(CheckCXXSourceCompiles)
 set(CMAKE_REQUIRED_LIBRARIES mvec)
 check_cxx_source_compiles("
 #include <immintrin.h>
-extern \"C\" __m256d _ZGVdN4vv_atan2(__m256d, __m256d);
+extern \"C\" __attribute__((target(\"avx2\"))) __m256d _ZGVdN4vv_atan2(__m256d, __m256d);
 __attribute__((target(\"avx2\"))) int main() {
   volatile __m256d x = _ZGVdN4vv_atan2(_mm256_set1_pd(1), _mm256_set1_pd(1));
   (void)x;

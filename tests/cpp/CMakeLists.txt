@@ -6,7 +6,9 @@ find_package(Ceres 2.1 QUIET)           # ceres::Jet automatic differentiation
 # kinema_skip_test(name reason): a CTest entry that reports "skipped" with the reason.
 function(kinema_skip_test name reason)
   message(WARNING "${name} skipped: ${reason}")
-  add_test(NAME ${name} COMMAND sh -c "echo 'SKIPPED: ${reason}'; exit 77")
+  # The reason is an argument of the script, not part of it, so that any text (an apostrophe, a
+  # parenthesis) is printed as written.
+  add_test(NAME ${name} COMMAND sh -c "echo \"SKIPPED: $1\"; exit 77" sh "${reason}")
   set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
 endfunction()
 
@@ -26,6 +28,11 @@ include(${PROJECT_SOURCE_DIR}/cmake/libmvec.cmake)
 if(KINEMA_HAVE_GLIBC_LIBMVEC)
   kinema_add_test(test_batch_conversions_libmvec test_batch_conversions.cpp)
   kinema_use_libmvec(test_batch_conversions_libmvec)
+  # Clang uses libmvec only when optimising (core/vector_math.hpp): -O1 in its unoptimised builds
+  # (the sanitizer build), so that this test runs the libmvec code there too.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    target_compile_options(test_batch_conversions_libmvec PRIVATE $<$<CONFIG:Asan,Debug>:-O1>)
+  endif()
   # Again with the AVX2 routines (the default is the widest the CPU has, AVX-512 on some).
   gtest_discover_tests(test_batch_conversions_libmvec TEST_SUFFIX .avx2 DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT KINEMA_VECTOR_MATH=avx2)

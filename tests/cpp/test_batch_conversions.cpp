@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <vector>
@@ -39,6 +40,16 @@ std::vector<double> test_angles(std::size_t n, unsigned seed) {
 
 TEST(EulerBatch, FromEulerEqualsTheScalarConversionForEverySequence) {
   std::printf("vector math: %s\n", vector_math::implementation());
+#ifdef KINEMA_USE_LIBMVEC
+  // The libmvec build runs libmvec wherever the CPU has AVX2 and the environment does not ask for
+  // the std:: loops (else these tests would pass on the scalar path and prove nothing).
+  const char* env = std::getenv("KINEMA_VECTOR_MATH");
+  __builtin_cpu_init();
+  const bool want_scalar = env && std::string(env) == "scalar";
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && !want_scalar) {
+    EXPECT_STRNE(vector_math::implementation(), "scalar");
+  }
+#endif
   for (const std::string& seq : test::all_sequences()) {
     const EulerSequence s(seq);
     for (std::size_t n : {1u, 7u, 8u, 9u, 255u, 256u, 257u, 1000u}) {

@@ -17,24 +17,33 @@
 #include <cmath>
 #include <cstddef>
 
+// Not with Clang without optimisation: Clang 14 at -O0 passes the __m256d/__m512d arguments of a
+// call from a target("avx2")/("avx512f") function in memory, where libmvec reads registers
+// (atan2(y, x) came out as atan2(x, y)); from -O1 on it passes them in registers.
 #if defined(KINEMA_USE_LIBMVEC) && defined(__x86_64__) && defined(__GLIBC__) && \
-    (defined(__GNUC__) || defined(__clang__))
+    (defined(__GNUC__) || defined(__clang__)) && !(defined(__clang__) && !defined(__OPTIMIZE__))
 #define KINEMA_HAVE_LIBMVEC 1
 #include <immintrin.h>
 
 #include <cstdlib>
 #include <string_view>
 
+// Functions that use AVX-512 or AVX2 registers, in a translation unit compiled for baseline
+// x86-64. The declarations below carry them too: Clang rejects a call that passes a vector type
+// to a function declared without the instruction set (its ABI would differ).
+#define KINEMA_VM_AVX512 __attribute__((target("avx512f")))
+#define KINEMA_VM_AVX2 __attribute__((target("avx2,fma")))
+
 // glibc's vector ABI (libmvec): _ZGV{d: AVX2, e: AVX-512}N{lanes}{v per argument}_{name}.
 extern "C" {
-__m256d _ZGVdN4v_sin(__m256d);
-__m256d _ZGVdN4v_cos(__m256d);
-__m256d _ZGVdN4vv_atan2(__m256d, __m256d);
-__m256d _ZGVdN4vv_hypot(__m256d, __m256d);
-__m512d _ZGVeN8v_sin(__m512d);
-__m512d _ZGVeN8v_cos(__m512d);
-__m512d _ZGVeN8vv_atan2(__m512d, __m512d);
-__m512d _ZGVeN8vv_hypot(__m512d, __m512d);
+KINEMA_VM_AVX2 __m256d _ZGVdN4v_sin(__m256d);
+KINEMA_VM_AVX2 __m256d _ZGVdN4v_cos(__m256d);
+KINEMA_VM_AVX2 __m256d _ZGVdN4vv_atan2(__m256d, __m256d);
+KINEMA_VM_AVX2 __m256d _ZGVdN4vv_hypot(__m256d, __m256d);
+KINEMA_VM_AVX512 __m512d _ZGVeN8v_sin(__m512d);
+KINEMA_VM_AVX512 __m512d _ZGVeN8v_cos(__m512d);
+KINEMA_VM_AVX512 __m512d _ZGVeN8vv_atan2(__m512d, __m512d);
+KINEMA_VM_AVX512 __m512d _ZGVeN8vv_hypot(__m512d, __m512d);
 }
 #endif
 
@@ -106,8 +115,6 @@ inline void blocks(const double* const (&in)[A], double* const (&out)[R], std::s
 }
 
 // One block of W lanes per function and instruction set (vector types never cross a call).
-#define KINEMA_VM_AVX512 __attribute__((target("avx512f")))
-#define KINEMA_VM_AVX2 __attribute__((target("avx2,fma")))
 KINEMA_VM_AVX512 inline void sincos8(const double* const* in, double* const* out) {
   const __m512d x = _mm512_loadu_pd(in[0]);
   _mm512_storeu_pd(out[0], _ZGVeN8v_sin(x));
