@@ -24,7 +24,9 @@ target_link_libraries(kinema INTERFACE Eigen3::Eigen)
 
 # Warnings for the project's own targets (not imposed on consumers).
 add_library(kinema_warnings INTERFACE)
-target_compile_options(kinema_warnings INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(kinema_warnings INTERFACE -Wall -Wextra -Wpedantic
+  # Clang (the sanitizer build) flags GoogleTest's own TYPED_TEST_SUITE macro under -Wpedantic.
+  $<$<CXX_COMPILER_ID:Clang>:-Wno-gnu-zero-variadic-macro-arguments>)
 
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/kinema DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

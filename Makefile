@@ -100,12 +100,14 @@ clean:
 # ---- Reliability (issue 8): sanitizers and fuzzing (fuzz/, tests/cpp/test_bad_input.cpp) -------
 # `make test-asan`: the whole C++ test suite (every test program and the `kinema` program that
 # the kinema_pgo_cli test runs) built with AddressSanitizer + UndefinedBehaviorSanitizer (any
-# report fails) in build-asan/, at -O0, which compiles in about 60 % of the time of -O1 (the
-# tests then run longer, but for less time than that saves). `make fuzz` builds the
-# libFuzzer targets (clang) in build-fuzz/; `make fuzz-smoke` runs each for FUZZ_SMOKE_S seconds
-# (both run by `make test`); `make fuzz-long` runs each for FUZZ_LONG_RUNS executions at low
-# priority (fuzz/README.md).
-APT_PKGS       += clang-14 libclang-rt-14-dev
+# report fails) in build-asan/, by Clang at -O0. Clang compiles these template-heavy tests about
+# 3 times as fast as GCC does (test_groups 37 s against 116 s; the whole build 146 s against
+# 350-420 s on 2 cores), and the suite meets a second compiler; the main build stays GCC's.
+# `make fuzz` builds the libFuzzer targets (clang) in build-fuzz/; `make fuzz-smoke` runs each for
+# FUZZ_SMOKE_S seconds (both run by `make test`); `make fuzz-long` runs each for FUZZ_LONG_RUNS
+# executions at low priority (fuzz/README.md).
+# libomp: OpenMP for the `kinema` program when Clang builds it.
+APT_PKGS       += clang-14 libclang-rt-14-dev libomp-14-dev
 ASAN_BUILD     ?= build-asan
 FUZZ_BUILD     ?= build-fuzz
 FUZZ_TARGETS   := g2o tum kitti euroc
@@ -128,11 +130,13 @@ ASAN_CTEST_EXCLUDE ?= (_NOT_BUILT$$|^install_and_consume$$|^compile_fail\.)
 
 .PHONY: test-asan fuzz fuzz-smoke fuzz-long
 
-# Reconfigured when this Makefile changes, since the flags above are set here.
+# Reconfigured from a new cache when this Makefile changes, since the compiler and the flags are
+# set here (CMake keeps the compiler of an existing cache).
 $(ASAN_BUILD)/build.ninja: Makefile
-	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Asan -DCMAKE_CXX_FLAGS_ASAN="-O0 -g0 $(SAN_FLAGS)" \
-	  -DCMAKE_EXE_LINKER_FLAGS_ASAN="$(SAN_FLAGS)" -DKINEMA_BUILD_EXAMPLES=OFF -DKINEMA_BUILD_APPS=ON \
-	  -DKINEMA_BUILD_BENCHMARKS=OFF
+	rm -rf $(ASAN_BUILD)/CMakeCache.txt $(ASAN_BUILD)/CMakeFiles
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Asan \
+	  -DCMAKE_CXX_FLAGS_ASAN="-O0 -g0 $(SAN_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS_ASAN="$(SAN_FLAGS)" \
+	  -DKINEMA_BUILD_EXAMPLES=OFF -DKINEMA_BUILD_APPS=ON -DKINEMA_BUILD_BENCHMARKS=OFF
 
 test-asan: deps $(ASAN_BUILD)/build.ninja
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target $(ASAN_TARGETS)
