@@ -6,15 +6,12 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <random>
-#include <string>
 
 #include "kinema/core/errors.hpp"
 #include "kinema/core/series.hpp"
 #include "kinema/groups/detail/similarity_kernels.hpp"
-#include "kinema/groups/lie_group_base.hpp"
+#include "kinema/groups/similarity_base.hpp"
 #include "kinema/groups/so2.hpp"
-#include "kinema/rotation/matrix.hpp"
 
 namespace kinema {
 
@@ -28,6 +25,7 @@ struct LieGroupTraits<Sim2<Scalar_>> {
   static constexpr int Dim = 2;
   static constexpr int MatrixDim = 3;
   using Storage = Eigen::Matrix<Scalar, 5, 1>;  // tx ty cos sin s
+  using Rotation = SO2<Scalar>;
   template <class NewScalar>
   using Rebind = Sim2<NewScalar>;
   static constexpr const char* name = "Sim2";
@@ -38,8 +36,9 @@ struct LieGroupTraits<Sim2<Scalar_>> {
 };
 
 template <class Scalar_>
-class Sim2 : public LieGroupBase<Sim2<Scalar_>> {
-  using Base = LieGroupBase<Sim2<Scalar_>>;
+class Sim2 : public SimilarityBase<Sim2<Scalar_>> {
+  using Base = SimilarityBase<Sim2<Scalar_>>;
+  friend Base;
 
  public:
   using Scalar = Scalar_;
@@ -47,101 +46,17 @@ class Sim2 : public LieGroupBase<Sim2<Scalar_>> {
   KINEMA_INHERIT_GROUP_API(Base);
   using Tangent = typename Base::Tangent;
   using Jacobian = typename Base::Jacobian;
-  using Point = typename Base::Point;
   using AdjointMatrix = typename Base::AdjointMatrix;
-  using ActJacobian = typename Base::ActJacobian;
-  using PointJacobian = typename Base::PointJacobian;
-  using Storage = typename Base::Storage;
-  using StoragePlusJacobian = typename Base::StoragePlusJacobian;
-  using StorageMinusJacobian = typename Base::StorageMinusJacobian;
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
   using Matrix2 = Eigen::Matrix<Scalar, 2, 2>;
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
-  using Rotation = SO2<Scalar>;
-  using Translation = Vector2;
+  using typename Base::Rotation;
+  using typename Base::Translation;
 
-  Sim2() : t_(Vector2::Zero()), s_(1) {}
-  // Checked: the scale must be finite and positive.
-  Sim2(const Rotation& R, const Vector2& t, const Scalar& scale) : t_(t), R_(R), s_(scale) {
-    if (!(value_of(scale) > Real(0)) || !std::isfinite(value_of(scale)))
-      detail::fail("Sim2: the scale must be finite and positive, got ", value_of(scale));
-  }
-  static Sim2 identity() { return Sim2(); }
+  using Base::Base;
+  Sim2() = default;
 
-  // ---- construction ------------------------------------------------------------------------
-  // Checked: finite, last row (0 0 1) within tol, top-left block s R with s = √det > 0 and the block
-  // divided by s a rotation within tol.
-  static Sim2 from_matrix(const Matrix3& M, const Real& tol = constants<Scalar>::orthonormality_tolerance) {
-    if (!all_finite(M)) detail::fail("Sim2::from_matrix: matrix has a non-finite entry (NaN or Inf)");
-    const Eigen::Matrix<Scalar, 1, 3> last(Scalar(0), Scalar(0), Scalar(1));
-    if (value_of((M.row(2) - last).cwiseAbs().maxCoeff()) > tol)
-      detail::fail("Sim2::from_matrix: last row is (", M.row(2), "), expected (0 0 1)");
-    const Matrix2 A = M.template topLeftCorner<2, 2>();
-    const Real det = value_of(A.determinant());
-    if (!(det > Real(0)))
-      detail::fail("Sim2::from_matrix: the top-left block sR has determinant ", det,
-                   ", it must be positive (a positive scale times a rotation)");
-    using std::sqrt;
-    const std::string err = rotation_matrix_error(Matrix2(A / sqrt(A.determinant())), tol);
-    if (!err.empty()) detail::fail("Sim2::from_matrix: top-left block divided by its scale: ", err);
-    return from_matrix_unchecked(M);
-  }
-  // No check: the top-left block must be s R; s = √det.
-  static Sim2 from_matrix_unchecked(const Matrix3& M) {
-    using std::sqrt;
-    const Matrix2 A = M.template topLeftCorner<2, 2>();
-    const Scalar s = sqrt(A.determinant());
-    return from_parts_unchecked(Rotation::from_matrix_unchecked(A / s), M.template topRightCorner<2, 1>(), s);
-  }
-  // Rotation uniform; translation ~ N(0, σ_t² I); log-scale uniform in [−1, 1].
-  template <class Generator>
-  static Sim2 random(Generator& gen, const Real& translation_stddev = Real(1)) {
-    using std::exp;
-    std::normal_distribution<Real> normal(Real(0), translation_stddev);
-    std::uniform_real_distribution<Real> log_scale(Real(-1), Real(1));
-    const Rotation R = Rotation::random(gen);
-    const Real tx = normal(gen), ty = normal(gen);
-    return from_parts_unchecked(R, Vector2(Scalar(tx), Scalar(ty)), Scalar(exp(log_scale(gen))));
-  }
-
-  // ---- access ------------------------------------------------------------------------------
-  const Rotation& rotation() const { return R_; }
-  const Vector2& translation() const { return t_; }
-  const Scalar& scale() const { return s_; }
   Scalar angle() const { return R_.angle(); }
-  Matrix2 rotation_matrix() const { return R_.matrix(); }
-  Matrix3 matrix() const {
-    Matrix3 M = Matrix3::Identity();
-    M.template topLeftCorner<2, 2>() = s_ * R_.matrix();
-    M.template topRightCorner<2, 1>() = t_;
-    return M;
-  }
-
-  // ---- group -------------------------------------------------------------------------------
-  // (R, t, s)⁻¹ = (Rᵀ, −Rᵀt/s, 1/s); (R1, t1, s1)·(R2, t2, s2) = (R1 R2, t1 + s1 R1 t2, s1 s2).
-  Sim2 inverse() const {
-    const Rotation Ri = R_.inverse();
-    const Scalar si = Scalar(1) / s_;
-    return from_parts_unchecked(Ri, Vector2(-si * Ri.act(t_)), si);
-  }
-  Sim2 compose(const Sim2& o) const {
-    return from_parts_unchecked(R_.compose(o.R_), Vector2(t_ + s_ * R_.act(o.t_)), s_ * o.s_);
-  }
-  Point act(const Point& p) const { return s_ * R_.act(p) + t_; }
-  // X·p = s R p + t with J_X = [sR  sR(−p_y, p_x)  sR p] and J_p = sR.
-  Point act(const Point& p, ActJacobian* J_X, PointJacobian* J_p = nullptr) const {
-    if (J_X || J_p) {
-      const Point sRp = s_ * R_.act(p);
-      const Matrix2 sR = s_ * R_.matrix();
-      if (J_X) {
-        J_X->template leftCols<2>() = sR;
-        J_X->col(2) = Point(-sRp.y(), sRp.x());
-        J_X->col(3) = sRp;
-      }
-      if (J_p) *J_p = sR;
-    }
-    return act(p);
-  }
 
   // ---- Lie algebra -------------------------------------------------------------------------
   // Exp(ρ, θ, σ) = (Exp(θ), W ρ, e^σ), W = p I + q J with p = a − θ²c, q = θb, the coefficients
@@ -210,43 +125,11 @@ class Sim2 : public LieGroupBase<Sim2<Scalar_>> {
     return detail::block_triangular_inverse<Scalar, 4, 2>(J, W_inv, Matrix2::Identity());
   }
 
-  // ---- storage (tx, ty, cos, sin, s) -------------------------------------------------------
-  Storage storage() const {
-    Storage p;
-    p << t_, R_.storage(), s_;
-    return p;
-  }
-  static Sim2 from_storage_unchecked(const Storage& p) {
-    return from_parts_unchecked(Rotation::from_storage_unchecked(p.template segment<2>(2)), p.template head<2>(), p(4));
-  }
-  // d storage(X·Exp(δ))/dδ at δ = 0: t by sRρ, (cos, sin) by (−sin, cos)θ, s by sσ.
-  StoragePlusJacobian storage_plus_jacobian() const {
-    StoragePlusJacobian J = StoragePlusJacobian::Zero();
-    J.template block<2, 2>(0, 0) = s_ * R_.matrix();
-    J.template block<2, 1>(2, 2) = R_.storage_plus_jacobian();
-    J(4, 3) = s_;
-    return J;
-  }
-  StorageMinusJacobian storage_minus_jacobian() const {
-    StorageMinusJacobian J = StorageMinusJacobian::Zero();
-    J.template block<2, 2>(0, 0) = R_.matrix().transpose() / s_;
-    J.template block<1, 2>(2, 2) = R_.storage_minus_jacobian();
-    J(3, 4) = Scalar(1) / s_;
-    return J;
-  }
-
  private:
-  static Sim2 from_parts_unchecked(const Rotation& R, const Vector2& t, const Scalar& s) {
-    Sim2 X;
-    X.R_ = R;
-    X.t_ = t;
-    X.s_ = s;
-    return X;
-  }
-
-  Vector2 t_;
-  Rotation R_;
-  Scalar s_;
+  using Base::from_parts_unchecked;
+  using Base::R_;
+  using Base::s_;
+  using Base::t_;
 };
 
 using Sim2d = Sim2<double>;

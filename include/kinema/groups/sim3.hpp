@@ -8,17 +8,14 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
-#include <random>
-#include <string>
 
 #include "kinema/core/errors.hpp"
 #include "kinema/core/series.hpp"
 #include "kinema/groups/detail/similarity_kernels.hpp"
 #include "kinema/groups/detail/so3_kernels.hpp"
-#include "kinema/groups/lie_group_base.hpp"
+#include "kinema/groups/similarity_base.hpp"
 #include "kinema/groups/so3.hpp"
 #include "kinema/rotation/detail/quaternion_exp_log.hpp"
-#include "kinema/rotation/matrix.hpp"
 #include "kinema/rotation/skew.hpp"
 
 namespace kinema {
@@ -33,6 +30,7 @@ struct LieGroupTraits<Sim3<Scalar_>> {
   static constexpr int Dim = 3;
   static constexpr int MatrixDim = 4;
   using Storage = Eigen::Matrix<Scalar, 8, 1>;  // tx ty tz qx qy qz qw s
+  using Rotation = SO3<Scalar>;
   template <class NewScalar>
   using Rebind = Sim3<NewScalar>;
   static constexpr const char* name = "Sim3";
@@ -43,8 +41,9 @@ struct LieGroupTraits<Sim3<Scalar_>> {
 };
 
 template <class Scalar_>
-class Sim3 : public LieGroupBase<Sim3<Scalar_>> {
-  using Base = LieGroupBase<Sim3<Scalar_>>;
+class Sim3 : public SimilarityBase<Sim3<Scalar_>> {
+  using Base = SimilarityBase<Sim3<Scalar_>>;
+  friend Base;
 
  public:
   using Scalar = Scalar_;
@@ -52,118 +51,24 @@ class Sim3 : public LieGroupBase<Sim3<Scalar_>> {
   KINEMA_INHERIT_GROUP_API(Base);
   using Tangent = typename Base::Tangent;
   using Jacobian = typename Base::Jacobian;
-  using Point = typename Base::Point;
   using AdjointMatrix = typename Base::AdjointMatrix;
-  using ActJacobian = typename Base::ActJacobian;
-  using PointJacobian = typename Base::PointJacobian;
   using Storage = typename Base::Storage;
-  using StoragePlusJacobian = typename Base::StoragePlusJacobian;
-  using StorageMinusJacobian = typename Base::StorageMinusJacobian;
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
   using Matrix4 = Eigen::Matrix<Scalar, 4, 4>;
-  using Rotation = SO3<Scalar>;
-  using Translation = Vector3;
+  using typename Base::Rotation;
+  using typename Base::Translation;
 
-  Sim3() : t_(Vector3::Zero()), s_(1) {}
-  // Checked: the scale must be finite and positive.
-  Sim3(const Rotation& R, const Vector3& t, const Scalar& scale) : t_(t), R_(R), s_(scale) {
-    if (!(value_of(scale) > Real(0)) || !std::isfinite(value_of(scale)))
-      detail::fail("Sim3: the scale must be finite and positive, got ", value_of(scale));
-  }
-  static Sim3 identity() { return Sim3(); }
+  using Base::Base;
+  Sim3() = default;
 
-  // ---- construction ------------------------------------------------------------------------
-  // Checked: finite, last row (0 0 0 1) within tol, and a top-left block s R with s > 0 and R a
-  // rotation within tol (s = det^{1/3}, the block divided by it must be orthonormal).
-  static Sim3 from_matrix(const Matrix4& M, const Real& tol = constants<Scalar>::orthonormality_tolerance) {
-    using std::abs;
-    if (!all_finite(M)) detail::fail("Sim3::from_matrix: matrix has a non-finite entry (NaN or Inf)");
-    const Eigen::Matrix<Scalar, 1, 4> last(Scalar(0), Scalar(0), Scalar(0), Scalar(1));
-    if (value_of((M.row(3) - last).cwiseAbs().maxCoeff()) > tol)
-      detail::fail("Sim3::from_matrix: last row is (", M.row(3), "), expected (0 0 0 1)");
-    const Matrix3 A = M.template topLeftCorner<3, 3>();
-    const Real det = value_of(A.determinant());
-    if (!(det > Real(0)))
-      detail::fail("Sim3::from_matrix: the top-left block sR has determinant ", det,
-                   ", it must be positive (a positive scale times a rotation)");
-    const std::string err = rotation_matrix_error(Matrix3(A / scale_of_block(A)), tol);
-    if (!err.empty()) detail::fail("Sim3::from_matrix: top-left block divided by its scale: ", err);
-    return from_matrix_unchecked(M);
-  }
-  // No check: the top-left block must be s R; s = det^{1/3}, R from the block divided by s.
-  static Sim3 from_matrix_unchecked(const Matrix4& M) {
-    const Matrix3 A = M.template topLeftCorner<3, 3>();
-    const Scalar s = scale_of_block(A);
-    return from_parts_unchecked(Rotation::from_matrix_unchecked(A / s), M.template topRightCorner<3, 1>(), s);
-  }
-  // The similarity nearest to a 4×4 matrix whose top-left block is near s R: s = ‖block‖_F/√3 and R
-  // the rotation nearest to block/s (SVD, det fixed to +1). Throws for a non-finite matrix or a zero
-  // block.
-  static Sim3 from_matrix_projected(const Matrix4& M) {
-    using std::sqrt;
-    if (!all_finite(M)) detail::fail("Sim3::from_matrix_projected: matrix has a non-finite entry (NaN or Inf)");
-    const Matrix3 A = M.template topLeftCorner<3, 3>();
-    const Scalar s = A.norm() / sqrt(Scalar(3));
-    if (!(value_of(s) > Real(0))) detail::fail("Sim3::from_matrix_projected: the top-left block is zero");
-    return Sim3(Rotation::project(Matrix3(A / s)), M.template topRightCorner<3, 1>(), s);
-  }
   // (tx, ty, tz, qx, qy, qz, qw, s): quaternion norm checked like SO3::from_quaternion, s > 0.
   static Sim3 from_parameters(const Storage& p, const Real& tol = constants<Scalar>::quaternion_norm_tolerance) {
     if (!all_finite(p))
       detail::fail("Sim3::from_parameters: non-finite entry in ", p.transpose(), " (tx ty tz qx qy qz qw s)");
     return Sim3(Rotation::from_xyzw(p.template segment<4>(3), tol), p.template head<3>(), p(7));
   }
-  // Rotation uniform; translation ~ N(0, σ_t² I); log-scale uniform in [−1, 1].
-  template <class Generator>
-  static Sim3 random(Generator& gen, const Real& translation_stddev = Real(1)) {
-    using std::exp;
-    std::normal_distribution<Real> normal(Real(0), translation_stddev);
-    std::uniform_real_distribution<Real> log_scale(Real(-1), Real(1));
-    const Rotation R = Rotation::random(gen);
-    Eigen::Matrix<Real, 3, 1> t;
-    for (int i = 0; i < 3; ++i) t(i) = normal(gen);
-    return from_parts_unchecked(R, t.template cast<Scalar>(), Scalar(exp(log_scale(gen))));
-  }
-
-  // ---- access ------------------------------------------------------------------------------
-  const Rotation& rotation() const { return R_; }
-  const Vector3& translation() const { return t_; }
-  const Scalar& scale() const { return s_; }
-  Matrix3 rotation_matrix() const { return R_.matrix(); }
-  Matrix4 matrix() const {
-    Matrix4 M = Matrix4::Identity();
-    M.template topLeftCorner<3, 3>() = s_ * R_.matrix();
-    M.template topRightCorner<3, 1>() = t_;
-    return M;
-  }
-
-  // ---- group -------------------------------------------------------------------------------
-  // (R, t, s)⁻¹ = (Rᵀ, −Rᵀt/s, 1/s).
-  Sim3 inverse() const {
-    const Rotation Ri = R_.inverse();
-    const Scalar si = Scalar(1) / s_;
-    return from_parts_unchecked(Ri, Vector3(-si * (Ri * t_)), si);
-  }
-  // (R1, t1, s1)·(R2, t2, s2) = (R1 R2, t1 + s1 R1 t2, s1 s2); the quaternion product is kept unit
-  // by SO3::compose, and a product of positive scales is positive.
-  Sim3 compose(const Sim3& o) const {
-    return from_parts_unchecked(R_.compose(o.R_), Vector3(t_ + s_ * (R_ * o.t_)), s_ * o.s_);
-  }
-  Point act(const Point& p) const { return s_ * (R_ * p) + t_; }
-  // X·p = s R p + t with J_X = [sR  −sR p×  sR p] (X·Exp(δ)·p ≈ X·(p + θ×p + σp + ρ)) and J_p = sR.
-  Point act(const Point& p, ActJacobian* J_X, PointJacobian* J_p = nullptr) const {
-    if (J_X || J_p) {
-      const Matrix3 sR = s_ * R_.matrix();
-      if (J_X) {
-        J_X->template leftCols<3>() = sR;
-        J_X->template middleCols<3>(3) = -detail::times_hat(sR, p);
-        J_X->template rightCols<1>() = sR * p;
-      }
-      if (J_p) *J_p = sR;
-    }
-    return act(p);
-  }
+  Storage parameters() const { return this->storage(); }
 
   // ---- Lie algebra -------------------------------------------------------------------------
   // Exp(ρ, θ, σ) = (Exp(θ), W ρ, e^σ), W = a I + b θ× + c θ×² (groups/detail/similarity_kernels.hpp).
@@ -243,52 +148,11 @@ class Sim3 : public LieGroupBase<Sim3<Scalar_>> {
     return detail::block_triangular_inverse<Scalar, 7, 3>(J, W_inv, D_inv);
   }
 
-  // ---- storage (tx, ty, tz, qx, qy, qz, qw, s) ---------------------------------------------
-  Storage storage() const {
-    Storage p;
-    p << t_, R_.storage(), s_;
-    return p;
-  }
-  Storage parameters() const { return storage(); }
-  static Sim3 from_storage_unchecked(const Storage& p) {
-    return from_parts_unchecked(Rotation::from_storage_unchecked(p.template segment<4>(3)), p.template head<3>(), p(7));
-  }
-  // d storage(X·Exp(δ))/dδ at δ = 0: t moves by sRρ, the quaternion by ½Λ(q)θ (SO3's), s by sσ.
-  StoragePlusJacobian storage_plus_jacobian() const {
-    StoragePlusJacobian J = StoragePlusJacobian::Zero();
-    J.template block<3, 3>(0, 0) = s_ * R_.matrix();
-    J.template block<4, 3>(3, 3) = R_.storage_plus_jacobian();
-    J(7, 6) = s_;
-    return J;
-  }
-  // Its left inverse, the derivative of Log(X⁻¹·Y) in the stored parameters of Y at Y = X:
-  // Rᵀ/s for t, SO3's for the quaternion, 1/s for s.
-  StorageMinusJacobian storage_minus_jacobian() const {
-    StorageMinusJacobian J = StorageMinusJacobian::Zero();
-    J.template block<3, 3>(0, 0) = R_.matrix().transpose() / s_;
-    J.template block<3, 4>(3, 3) = R_.storage_minus_jacobian();
-    J(6, 7) = Scalar(1) / s_;
-    return J;
-  }
-
  private:
-  // No check (the operations keep s > 0 and the quaternion unit).
-  static Sim3 from_parts_unchecked(const Rotation& R, const Vector3& t, const Scalar& s) {
-    Sim3 X;
-    X.R_ = R;
-    X.t_ = t;
-    X.s_ = s;
-    return X;
-  }
-  // s of a block s R: det^{1/3} (cbrt keeps the sign, so a negative determinant stays negative).
-  static Scalar scale_of_block(const Matrix3& A) {
-    using std::cbrt;
-    return cbrt(A.determinant());
-  }
-
-  Vector3 t_;
-  Rotation R_;
-  Scalar s_;
+  using Base::from_parts_unchecked;
+  using Base::R_;
+  using Base::s_;
+  using Base::t_;
 };
 
 using Sim3d = Sim3<double>;
