@@ -180,104 +180,66 @@ struct LineReader {
   }
 };
 
-}  // namespace detail
-
-// Parses g2o text; `file` is the name used in error messages.
-inline G2oFile parse_g2o(std::istream& input, const std::string& file) {
-  G2oFile out;
+// What the g2o readers (parse_g2o here, parse_g2o_sim3 in io/g2o_sim3.hpp) share: the loop over the
+// lines, which skips blank lines and comments and collects the FIX records; the vertex ids with
+// the lines that define them; and the checks after the last record.
+struct G2oRecordLoop {
+  const std::string& file;
   std::vector<std::pair<int, int>> fix_ids;  // (id, line)
-  std::unordered_map<int, int> vertex_line;
-  std::string text;
+  std::unordered_map<int, int> vertex_line;  // id -> the line that defines it
   int line = 0;
-  auto set_dimension = [&](int d, const std::string& rec) {
-    if (out.dimension != 0 && out.dimension != d)
-      throw ParseError(file, line, "",
-                       rec + " is a " + std::to_string(d) + "-D record but the file already has " +
-                           std::to_string(out.dimension) + "-D records; one graph per file");
-    out.dimension = d;
-  };
-  auto add_vertex_id = [&](int id, detail::LineReader& r) {
+
+  explicit G2oRecordLoop(const std::string& f) : file(f) {}
+
+  // Calls record(r) with a LineReader r (r.record is the tag) for every record but FIX.
+  template <class OnRecord>
+  void read(std::istream& input, OnRecord&& record) {
+    std::string text;
+    while (std::getline(input, text)) {
+      ++line;
+      if (!text.empty() && text.back() == '\r') text.pop_back();
+      std::istringstream probe(text);
+      std::string tag;
+      if (!(probe >> tag) || tag[0] == '#') continue;
+      LineReader r(file, line, text, tag);
+      if (tag == "FIX") {
+        fix_ids.emplace_back(r.integer("id"), line);
+        for (std::string tok; r.in >> tok;) fix_ids.emplace_back(r.integer_from(tok, "id"), line);
+      } else {
+        record(r);
+      }
+    }
+    if (input.bad()) throw ParseError(file, line, "", "read error");
+  }
+
+  // A vertex record's id, which no earlier line may define.
+  void add_vertex(int id, const LineReader& r) {
     auto [it, inserted] = vertex_line.emplace(id, line);
     if (!inserted)
       r.fail("id", "duplicate vertex id " + std::to_string(id) + " (first defined on line " +
                        std::to_string(it->second) + ")");
-  };
-  while (std::getline(input, text)) {
-    ++line;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    std::istringstream probe(text);
-    std::string tag;
-    if (!(probe >> tag) || tag[0] == '#') continue;
-    detail::LineReader r(file, line, text, tag);
-    if (tag == "VERTEX_SE3:QUAT") {
-      set_dimension(3, tag);
-      G2oVertex<3> v;
-      v.id = r.integer("id");
-      v.pose.t = r.vector({"tx", "ty", "tz"});
-      v.pose.q = r.quaternion();
-      r.expect_end();
-      add_vertex_id(v.id, r);
-      out.graph3.vertices.push_back(v);
-    } else if (tag == "EDGE_SE3:QUAT") {
-      set_dimension(3, tag);
-      G2oEdge<3> e;
-      e.from = r.integer("i");
-      e.to = r.integer("j");
-      e.measurement.t = r.vector({"tx", "ty", "tz"});
-      e.measurement.q = r.quaternion();
-      e.information = r.upper_triangle<6>();
-      r.expect_end();
-      if (e.from == e.to) r.fail("j", "edge connects vertex " + std::to_string(e.from) + " to itself");
-      e.line = line;
-      out.graph3.edges.push_back(e);
-    } else if (tag == "VERTEX_SE2") {
-      set_dimension(2, tag);
-      G2oVertex<2> v;
-      v.id = r.integer("id");
-      v.pose.t = r.vector({"x", "y"});
-      v.pose.theta = r.number("theta");
-      r.expect_end();
-      add_vertex_id(v.id, r);
-      out.graph2.vertices.push_back(v);
-    } else if (tag == "EDGE_SE2") {
-      set_dimension(2, tag);
-      G2oEdge<2> e;
-      e.from = r.integer("i");
-      e.to = r.integer("j");
-      e.measurement.t = r.vector({"dx", "dy"});
-      e.measurement.theta = r.number("dtheta");
-      e.information = r.upper_triangle<3>();
-      r.expect_end();
-      if (e.from == e.to) r.fail("j", "edge connects vertex " + std::to_string(e.from) + " to itself");
-      e.line = line;
-      out.graph2.edges.push_back(e);
-    } else if (tag == "FIX") {
-      fix_ids.emplace_back(r.integer("id"), line);
-      for (std::string tok; r.in >> tok;) fix_ids.emplace_back(r.integer_from(tok, "id"), line);
-    } else if (tag == "VERTEX_SIM3:EXPMAP" || tag == "EDGE_SIM3:EXPMAP") {
-      // g2o's Sim(3) records (io/g2o_sim3.hpp reads those graphs).
-      throw ParseError(file, line, "",
-                       tag +
-                           " is a Sim(3) record: a Sim(3) graph is read by read_g2o_sim3 (io/g2o_sim3.hpp), and "
-                           "SE(3)/SE(2) and Sim(3) records do not mix in one file");
-    } else {
-      throw ParseError(
-          file, line, "",
-          "unknown record type '" + tag + "' (expected VERTEX_SE3:QUAT, EDGE_SE3:QUAT, VERTEX_SE2, EDGE_SE2 or FIX)");
-    }
   }
-  if (input.bad()) throw ParseError(file, line, "", "read error");
-  if (out.dimension == 0)
-    throw ParseError(file, ParseError::kEndOfFile, "",
-                     "no VERTEX_SE3:QUAT, EDGE_SE3:QUAT, VERTEX_SE2 or EDGE_SE2 records: not a pose graph");
-  auto check_edges = [&](auto& graph, const char* rec) {
+  // An edge record's ends, which must differ; the edge keeps its line for later messages.
+  template <class Edge>
+  void check_edge(Edge& e, const LineReader& r) const {
+    if (e.from == e.to) r.fail("j", "edge connects vertex " + std::to_string(e.from) + " to itself");
+    e.line = line;
+  }
+
+  // After the last record. A graph of edges only gets a vertex per id its edges name, ascending,
+  // default-constructed (the identity), and vertex_values_given false. Every edge's ids must be
+  // vertices (edge_record names the record in the message); then graph.reindex(), and the FIX ids,
+  // which must be vertices too, go into graph.fixed.
+  template <class Graph>
+  void finish(Graph& graph, const std::string& edge_record) {
     if (vertex_line.empty()) {
-      // Edges only: a vertex per id, ascending, at the identity.
       if (graph.edges.empty()) throw ParseError(file, ParseError::kEndOfFile, "", "no edge records: not a pose graph");
       std::set<int> ids;
       for (const auto& e : graph.edges) ids.insert({e.from, e.to});
       for (int id : ids) {
-        graph.vertices.push_back({id, {}});
+        typename decltype(graph.vertices)::value_type v;
+        v.id = id;
+        graph.vertices.push_back(v);
         vertex_line.emplace(id, 0);
       }
       graph.vertex_values_given = false;
@@ -285,18 +247,89 @@ inline G2oFile parse_g2o(std::istream& input, const std::string& file) {
     for (const auto& e : graph.edges)
       for (auto [id, field] : {std::pair<int, const char*>{e.from, "i"}, {e.to, "j"}})
         if (!vertex_line.count(id))
-          throw ParseError(file, e.line, std::string(rec) + " " + field, "unknown vertex id " + std::to_string(id));
+          throw ParseError(file, e.line, edge_record + " " + field, "unknown vertex id " + std::to_string(id));
     graph.reindex();
-  };
-  if (out.dimension == 3)
-    check_edges(out.graph3, "EDGE_SE3:QUAT");
-  else
-    check_edges(out.graph2, "EDGE_SE2");
-  std::set<int>& fixed = out.dimension == 3 ? out.graph3.fixed : out.graph2.fixed;
-  for (auto [id, l] : fix_ids) {
-    if (!vertex_line.count(id)) throw ParseError(file, l, "FIX id", "unknown vertex id " + std::to_string(id));
-    fixed.insert(id);
+    for (auto [id, l] : fix_ids) {
+      if (!vertex_line.count(id)) throw ParseError(file, l, "FIX id", "unknown vertex id " + std::to_string(id));
+      graph.fixed.insert(id);
+    }
   }
+};
+
+}  // namespace detail
+
+// Parses g2o text; `file` is the name used in error messages.
+inline G2oFile parse_g2o(std::istream& input, const std::string& file) {
+  G2oFile out;
+  detail::G2oRecordLoop loop(file);
+  auto set_dimension = [&](int d, const detail::LineReader& r) {
+    if (out.dimension != 0 && out.dimension != d)
+      throw ParseError(file, r.line, "",
+                       r.record + " is a " + std::to_string(d) + "-D record but the file already has " +
+                           std::to_string(out.dimension) + "-D records; one graph per file");
+    out.dimension = d;
+  };
+  loop.read(input, [&](detail::LineReader& r) {
+    const std::string& tag = r.record;
+    if (tag == "VERTEX_SE3:QUAT") {
+      set_dimension(3, r);
+      G2oVertex<3> v;
+      v.id = r.integer("id");
+      v.pose.t = r.vector({"tx", "ty", "tz"});
+      v.pose.q = r.quaternion();
+      r.expect_end();
+      loop.add_vertex(v.id, r);
+      out.graph3.vertices.push_back(v);
+    } else if (tag == "EDGE_SE3:QUAT") {
+      set_dimension(3, r);
+      G2oEdge<3> e;
+      e.from = r.integer("i");
+      e.to = r.integer("j");
+      e.measurement.t = r.vector({"tx", "ty", "tz"});
+      e.measurement.q = r.quaternion();
+      e.information = r.upper_triangle<6>();
+      r.expect_end();
+      loop.check_edge(e, r);
+      out.graph3.edges.push_back(e);
+    } else if (tag == "VERTEX_SE2") {
+      set_dimension(2, r);
+      G2oVertex<2> v;
+      v.id = r.integer("id");
+      v.pose.t = r.vector({"x", "y"});
+      v.pose.theta = r.number("theta");
+      r.expect_end();
+      loop.add_vertex(v.id, r);
+      out.graph2.vertices.push_back(v);
+    } else if (tag == "EDGE_SE2") {
+      set_dimension(2, r);
+      G2oEdge<2> e;
+      e.from = r.integer("i");
+      e.to = r.integer("j");
+      e.measurement.t = r.vector({"dx", "dy"});
+      e.measurement.theta = r.number("dtheta");
+      e.information = r.upper_triangle<3>();
+      r.expect_end();
+      loop.check_edge(e, r);
+      out.graph2.edges.push_back(e);
+    } else if (tag == "VERTEX_SIM3:EXPMAP" || tag == "EDGE_SIM3:EXPMAP") {
+      // g2o's Sim(3) records (io/g2o_sim3.hpp reads those graphs).
+      throw ParseError(file, r.line, "",
+                       tag +
+                           " is a Sim(3) record: a Sim(3) graph is read by read_g2o_sim3 (io/g2o_sim3.hpp), and "
+                           "SE(3)/SE(2) and Sim(3) records do not mix in one file");
+    } else {
+      throw ParseError(
+          file, r.line, "",
+          "unknown record type '" + tag + "' (expected VERTEX_SE3:QUAT, EDGE_SE3:QUAT, VERTEX_SE2, EDGE_SE2 or FIX)");
+    }
+  });
+  if (out.dimension == 0)
+    throw ParseError(file, ParseError::kEndOfFile, "",
+                     "no VERTEX_SE3:QUAT, EDGE_SE3:QUAT, VERTEX_SE2 or EDGE_SE2 records: not a pose graph");
+  if (out.dimension == 3)
+    loop.finish(out.graph3, "EDGE_SE3:QUAT");
+  else
+    loop.finish(out.graph2, "EDGE_SE2");
   return out;
 }
 

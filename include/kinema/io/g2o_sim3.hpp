@@ -132,17 +132,9 @@ inline Sim3d sim3_from_g2o_fields(LineReader& r) {
 // the ids its edges name, ascending, at the identity, with vertex_values_given false.
 inline Sim3PoseGraph parse_g2o_sim3(std::istream& input, const std::string& file) {
   Sim3PoseGraph g;
-  std::vector<std::pair<int, int>> fix_ids;  // (id, line)
-  std::unordered_map<int, int> vertex_line;
-  std::string text;
-  int line = 0;
-  while (std::getline(input, text)) {
-    ++line;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    std::istringstream probe(text);
-    std::string tag;
-    if (!(probe >> tag) || tag[0] == '#') continue;
-    detail::LineReader r(file, line, text, tag);
+  detail::G2oRecordLoop loop(file);
+  loop.read(input, [&](detail::LineReader& r) {
+    const std::string& tag = r.record;
     if (tag == "VERTEX_SIM3:EXPMAP") {
       G2oSim3Vertex v;
       v.id = r.integer("id");
@@ -152,15 +144,12 @@ inline Sim3PoseGraph parse_g2o_sim3(std::istream& input, const std::string& file
       if (rest.size() == 4) {
         const char* names[4] = {"fx", "fy", "cx", "cy"};
         for (int k = 0; k < 4; ++k)
-          v.camera(k) = detail::parse_finite_number(rest[k], file, line, tag + " " + names[k]);
+          v.camera(k) = detail::parse_finite_number(rest[k], file, r.line, tag + " " + names[k]);
       } else if (!rest.empty()) {
         r.fail("", "expected 7 numbers, optionally followed by the 4 camera parameters fx fy cx cy, got " +
                        std::to_string(7 + rest.size()) + " numbers after the id");
       }
-      auto [it, inserted] = vertex_line.emplace(v.id, line);
-      if (!inserted)
-        r.fail("id", "duplicate vertex id " + std::to_string(v.id) + " (first defined on line " +
-                         std::to_string(it->second) + ")");
+      loop.add_vertex(v.id, r);
       g.vertices.push_back(v);
     } else if (tag == "EDGE_SIM3:EXPMAP") {
       G2oSim3Edge e;
@@ -169,45 +158,22 @@ inline Sim3PoseGraph parse_g2o_sim3(std::istream& input, const std::string& file
       e.measurement = detail::sim3_from_g2o_fields(r);
       e.information = sim3_information_from_g2o(r.upper_triangle<7>());
       r.expect_end();
-      if (e.from == e.to) r.fail("j", "edge connects vertex " + std::to_string(e.from) + " to itself");
-      e.line = line;
+      loop.check_edge(e, r);
       g.edges.push_back(e);
-    } else if (tag == "FIX") {
-      fix_ids.emplace_back(r.integer("id"), line);
-      for (std::string tok; r.in >> tok;) fix_ids.emplace_back(r.integer_from(tok, "id"), line);
     } else if (tag == "VERTEX_SE3:QUAT" || tag == "EDGE_SE3:QUAT" || tag == "VERTEX_SE2" || tag == "EDGE_SE2") {
-      throw ParseError(file, line, "",
+      throw ParseError(file, r.line, "",
                        tag +
                            " is not a Sim(3) record but the file has VERTEX_SIM3:EXPMAP/EDGE_SIM3:EXPMAP records; "
                            "one graph per file");
     } else {
-      throw ParseError(file, line, "",
+      throw ParseError(file, r.line, "",
                        "unknown record type '" + tag + "' (expected VERTEX_SIM3:EXPMAP, EDGE_SIM3:EXPMAP or FIX)");
     }
-  }
-  if (input.bad()) throw ParseError(file, line, "", "read error");
+  });
   if (g.edges.empty() && g.vertices.empty())
     throw ParseError(file, ParseError::kEndOfFile, "",
                      "no VERTEX_SIM3:EXPMAP or EDGE_SIM3:EXPMAP records: not a Sim(3) pose graph");
-  if (vertex_line.empty()) {
-    std::set<int> ids;
-    for (const auto& e : g.edges) ids.insert({e.from, e.to});
-    for (int id : ids) {
-      g.vertices.push_back({id, Sim3d::identity(), {1, 1, 0, 0}});
-      vertex_line.emplace(id, 0);
-    }
-    g.vertex_values_given = false;
-  }
-  for (const auto& e : g.edges)
-    for (auto [id, field] : {std::pair<int, const char*>{e.from, "i"}, {e.to, "j"}})
-      if (!vertex_line.count(id))
-        throw ParseError(file, e.line, std::string("EDGE_SIM3:EXPMAP ") + field,
-                         "unknown vertex id " + std::to_string(id));
-  g.reindex();
-  for (auto [id, l] : fix_ids) {
-    if (!vertex_line.count(id)) throw ParseError(file, l, "FIX id", "unknown vertex id " + std::to_string(id));
-    g.fixed.insert(id);
-  }
+  loop.finish(g, "EDGE_SIM3:EXPMAP");
   return g;
 }
 
