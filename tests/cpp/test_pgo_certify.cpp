@@ -6,9 +6,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "kinema/io/g2o.hpp"
 #include "kinema/pgo/certify.hpp"
@@ -295,17 +298,49 @@ TEST(Certify, RandomStartReachesTheSameOptimum) {
   EXPECT_NEAR(s.rounded_cost, s_ref.rounded_cost, 1e-7 * s_ref.rounded_cost);
 }
 
+// SE-Sync's objective as its reference implementation builds it from a g2o file: R̃ is Eigen's
+// toRotationMatrix() of the printed quaternion q (not normalised; for ‖q‖ = s it is
+// s² R(q/s) + (1 − s²) I, not orthonormal), and the connection Laplacian's diagonal blocks are
+// κ I_d, which takes ‖R_i R̃‖²_F = d. So its rotation term is κ (2d − 2⟨R_j, R_i R̃⟩), and not
+// κ ‖R_j − R_i R̃‖²_F: they differ at first order in 1 − s², unweighted by the residual
+// (docs/certified-pose-graph.md, "The g2o quaternions"). Evaluated at g's poses; κ, τ as
+// certify_pose_graph derives them; the printed quaternions read again from the file.
+double se_sync_objective(const std::filesystem::path& file, const io::PoseGraph<3>& g) {
+  std::ifstream in(file);
+  std::vector<Eigen::Quaterniond> printed;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream ss(line);
+    std::string tag;
+    int i = 0, j = 0;
+    double t[3], q[4];
+    if (!(ss >> tag) || tag != "EDGE_SE3:QUAT") continue;
+    ss >> i >> j >> t[0] >> t[1] >> t[2] >> q[0] >> q[1] >> q[2] >> q[3];
+    printed.emplace_back(q[3], q[0], q[1], q[2]);
+  }
+  const auto ms = pgo::certify_detail::measurements(g);
+  EXPECT_EQ(printed.size(), ms.size());
+  double f = 0;
+  for (size_t k = 0; k < ms.size() && k < printed.size(); ++k) {
+    const auto& m = ms[k];
+    const Eigen::Matrix3d Ri = g.vertices[m.i].pose.q.toRotationMatrix();
+    const Eigen::Matrix3d Rj = g.vertices[m.j].pose.q.toRotationMatrix();
+    const Eigen::Matrix3d Rm = printed[k].toRotationMatrix();  // Eigen's formula, q as printed
+    f += m.kappa * (6.0 - 2.0 * (Rj.cwiseProduct(Ri * Rm)).sum()) +
+         m.tau * (g.vertices[m.j].pose.t - g.vertices[m.i].pose.t - Ri * m.t).squaredNorm();
+  }
+  return f;
+}
+
 TEST(CertifyData, SmallGrid3DAndTinyGrid3DMatchSeSync) {
   // f* of SE-Sync's reference implementation (commit 9b631b6) on the same files, certified.
   struct Case {
     const char* file;
     double f_star;
   };
-  // On tinyGrid3D kinema's certified optimum is 18.51936642, 1.1e-6 relative below the reference
-  // (the chordal cost of kinema's poses evaluated independently gives the same; a lower cost than
-  // SE-Sync's reported optimum means the reference stopped slightly short of it, SE-Sync's default
-  // stopping rules being loose): the check there is that kinema's value is not above the
-  // reference and within 2e-6 of it.
+  // kinema's own f* (unit quaternions) differs from SE-Sync's objective at first order in the
+  // quaternions' rounding (tinyGrid3D: 1.1e-6 relative); SE-Sync's objective evaluated at
+  // kinema's certified poses is SE-Sync's f* up to second order, and agrees with the reference
+  // to 1e-8 (tinyGrid3D 2.2e-9, smallGrid3D 7e-12 when measured).
   for (const Case c : {Case{"tinyGrid3D.g2o", 18.519386873074339}, Case{"smallGrid3D.g2o", 1025.3980207479665}}) {
     const auto path = data_file(c.file);
     KINEMA_SKIP_WITHOUT_SHARED_DATA(path);
@@ -314,13 +349,12 @@ TEST(CertifyData, SmallGrid3DAndTinyGrid3DMatchSeSync) {
     const auto s = pgo::certify_pose_graph(f.graph3);
     EXPECT_TRUE(s.certified) << c.file << ": lambda_min " << s.lambda_min;
     EXPECT_GE(s.lambda_min, -s.eigenvalue_tolerance) << c.file;
-    const bool tiny = std::string(c.file) == "tinyGrid3D.g2o";
-    const double tol = tiny ? 2e-6 : 1e-6;
-    EXPECT_NEAR(s.rounded_cost, c.f_star, tol * c.f_star) << c.file;
-    EXPECT_NEAR(s.relaxation_cost, c.f_star, tol * c.f_star) << c.file;
-    if (tiny) {
-      EXPECT_LE(s.rounded_cost, c.f_star * (1 + 1e-12));
-    }
+    EXPECT_NEAR(se_sync_objective(path, f.graph3), c.f_star, 1e-8 * c.f_star) << c.file;
+    // kinema's own objective (unit quaternions): tinyGrid3D's f* is 1.1e-6 below the reference,
+    // the rounding's first-order effect; the same optimum as the poses' direct evaluation.
+    EXPECT_NEAR(s.rounded_cost, c.f_star, 2e-6 * c.f_star) << c.file;
+    EXPECT_NEAR(s.rounded_cost, pgo::chordal_cost(f.graph3), 1e-10 * c.f_star) << c.file;
+    EXPECT_NEAR(s.relaxation_cost, s.rounded_cost, 1e-9 * c.f_star) << c.file;
     EXPECT_LE(s.dual_lower_bound, s.rounded_cost) << c.file;
     EXPECT_GT(s.dual_lower_bound, s.rounded_cost * (1 - 1e-8)) << c.file;
     EXPECT_GE(s.suboptimality_bound, -1e-9 * c.f_star) << c.file;
