@@ -42,7 +42,7 @@ except ImportError:  # pragma: no cover - a package built without Ceres
 available = _kinema_pgo is not None
 """False for a package built without Ceres: :class:`PoseGraph` then raises ``RuntimeError``."""
 
-__all__ = ["PoseGraph", "PoseGraphResult", "PoseGraphSummary", "available"]
+__all__ = ["CertifyResult", "PoseGraph", "PoseGraphResult", "PoseGraphSummary", "StaircaseLevel", "available"]
 
 Pose = Union[SE3, SE2]
 _IntArray = npt.NDArray[np.int64]
@@ -89,6 +89,54 @@ class PoseGraphResult:
     poses: Pose
     summary: PoseGraphSummary
     covariances: _FloatArray | None
+
+
+@dataclass(frozen=True)
+class StaircaseLevel:
+    """One level of the Riemannian staircase of :meth:`PoseGraph.certify` (a line of ``kinema pgo
+    --certify``): the rank r, F(Y) = tr(Q YᵀY) at the end of its solve, λ_min(Q − Λ(Y)) (NaN
+    when the eigensolver did not converge), whether the certificate held, the Levenberg-Marquardt
+    iterations and Riemannian Newton steps, and the seconds of the solve and the certificate."""
+
+    rank: int
+    cost: float
+    lambda_min: float
+    certified: bool
+    iterations: int
+    newton_steps: int
+    seconds: float
+
+
+@dataclass(frozen=True)
+class CertifyResult:
+    """What :meth:`PoseGraph.certify` found (the ``"certificate"`` object of ``kinema pgo --certify
+    --json``; docs/certified-pose-graph.md defines every quantity).
+
+    Costs are SE-Sync's chordal cost f = Σ κ‖R_j − R_i R̃_ij‖²_F + τ‖t_j − t_i − R_i t̃_ij‖² (no ½,
+    isotropic weights κ, τ from the information matrices), not the ½χ² of :meth:`PoseGraph.optimize`.
+    ``relaxation_cost``: F(Y) of the last level, a lower bound on the optimum f* when
+    ``certified``; ``chordal_cost``: f of the rounded poses; ``suboptimality_bound``: their
+    difference; ``dual_lower_bound``: the weak-duality lower bound on f* (−inf when not
+    certified), so ``chordal_cost − dual_lower_bound`` bounds how far the rounded poses are from
+    the global optimum. ``poses`` (of ``ids``, as in :class:`PoseGraphResult`) are the rounded
+    solution, moved rigidly so that the anchor keeps its given pose.
+    """
+
+    certified: bool
+    rank: int
+    lambda_min: float
+    eigenvalue_tolerance: float
+    relaxation_cost: float
+    chordal_cost: float
+    suboptimality_bound: float
+    dual_lower_bound: float
+    init_seconds: float
+    solve_seconds: float
+    certificate_seconds: float
+    total_seconds: float
+    levels: tuple[StaircaseLevel, ...]
+    ids: _IntArray
+    poses: Pose
 
 
 def _require_core() -> None:
@@ -336,6 +384,100 @@ class PoseGraph:
         _kinema_pgo.write_g2o(os.fspath(path), d, ids, poses, a, b, z, info, fixed)
 
     # ---- optimisation ----
+    def _priors(self, d: int) -> tuple[_IntArray, _FloatArray, _FloatArray]:
+        P, k = (7, 6) if d == 3 else (3, 3)
+        prior_ids = self._cat(self._prior_ids, (0,), np.int64)
+        prior_z = self._cat(self._prior_z, (0, P), np.float64)
+        prior_info = self._cat(self._prior_info, (0, k, k), np.float64)
+        return prior_ids, prior_z, prior_info
+
+    def _result_ids(self, ids: _IntArray, values_given: bool, a: _IntArray, b: _IntArray) -> _IntArray:
+        if values_given:
+            return ids
+        return np.array(sorted(set(a.tolist()) | set(b.tolist())), dtype=np.int64)
+
+    def certify(self, tolerance: float = 1e-4, max_rank: int = 10, threads: int = 1) -> CertifyResult:
+        """Solves SE-Sync's semidefinite relaxation of the graph's chordal cost by the Riemannian
+        staircase and certifies global optimality by the eigenvalue test λ_min(Q − Λ) ≥
+        −``tolerance`` (``kinema::pgo::certify_pose_graph``, the C++ code of ``kinema pgo
+        --certify``; docs/certified-pose-graph.md). ``max_rank``: the staircase's largest rank.
+        Priors count as edges from a fixed pose at the identity; the graph itself is unchanged.
+        Runs with the GIL released.
+
+        Raises ``ValueError`` for a graph it cannot certify, with the C++ message: several
+        connected components, an edge with a non-finite value or with an information block that
+        is not positive definite, a non-positive ``tolerance``, ``max_rank`` below the dimension.
+        ``RuntimeError`` for a package built without Ceres or Spectra.
+
+        >>> import numpy as np
+        >>> from kinema import SE2, PoseGraph
+        >>> truth = SE2.from_xytheta([[0, 0, 0], [1, 0, np.pi / 2], [1, 1, np.pi], [0, 1, -np.pi / 2]])
+        >>> g = PoseGraph()
+        >>> i, j = np.array([0, 1, 2, 3]), np.array([1, 2, 3, 0])
+        >>> g.add_between(i, j, truth[i].inv() * truth[j], np.diag([100.0, 100.0, 400.0]))
+        >>> c = g.certify()  # a graph of edges only: no start needed
+        >>> c.certified, c.rank, abs(c.chordal_cost) < 1e-12  # noise-free: f* = 0
+        (True, 2, True)
+        """
+        if not (np.isfinite(tolerance) and tolerance > 0):
+            raise ValueError(f"certify: tolerance must be positive, got {tolerance}")
+        _require_core()
+        if not getattr(_kinema_pgo, "has_certify", False):
+            raise RuntimeError(
+                "kinema was built without Spectra: PoseGraph.certify is not available (install libspectra-dev)"
+            )
+        d, ids, poses, values_given, a, b, z, info = self._arrays()
+        prior_ids, prior_z, prior_info = self._priors(d)
+        fixed = np.array(sorted(self._fixed), dtype=np.int64)
+        out_poses, c = _kinema_pgo.certify(
+            d,
+            ids,
+            poses,
+            values_given,
+            a,
+            b,
+            z,
+            info,
+            fixed,
+            prior_ids,
+            prior_z,
+            prior_info,
+            float(tolerance),
+            int(max_rank),
+            int(threads),
+        )
+        out = np.asarray(out_poses, dtype=np.float64)
+        batch: Pose = SE3.from_parameters(out) if d == 3 else SE2.from_xytheta(out)
+        levels = tuple(
+            StaircaseLevel(
+                rank=int(lv["rank"]),
+                cost=float(lv["cost"]),
+                lambda_min=float(lv["lambda_min"]),
+                certified=bool(lv["certified"]),
+                iterations=int(lv["iterations"]),
+                newton_steps=int(lv["newton_steps"]),
+                seconds=float(lv["seconds"]),
+            )
+            for lv in c["levels"]
+        )
+        return CertifyResult(
+            certified=bool(c["certified"]),
+            rank=int(c["rank"]),
+            lambda_min=float(c["lambda_min"]),
+            eigenvalue_tolerance=float(c["eigenvalue_tolerance"]),
+            relaxation_cost=float(c["relaxation_cost"]),
+            chordal_cost=float(c["chordal_cost"]),
+            suboptimality_bound=float(c["suboptimality_bound"]),
+            dual_lower_bound=float(c["dual_lower_bound"]),
+            init_seconds=float(c["init_seconds"]),
+            solve_seconds=float(c["solve_seconds"]),
+            certificate_seconds=float(c["certificate_seconds"]),
+            total_seconds=float(c["total_seconds"]),
+            levels=levels,
+            ids=self._result_ids(ids, values_given, a, b),
+            poses=batch,
+        )
+
     def optimize(
         self,
         init: str = "chordal",
@@ -350,9 +492,10 @@ class PoseGraph:
     ) -> PoseGraphResult:
         """Optimises the graph (the same C++ code as ``kinema pgo``; the graph itself is unchanged).
 
-        ``init``: ``"chordal"`` or ``"odometry"`` (the poses added; for a graph of edges only, the
-        edges composed along a spanning tree). ``robust``: ``"none"``, ``"huber"``, ``"cauchy"``
-        or ``"gnc"``, with the threshold ``robust_threshold`` on √(rᵀΩr) (default √χ²_d of
+        ``init``: ``"chordal"``, ``"odometry"`` (the poses added; for a graph of edges only, the
+        edges composed along a spanning tree) or ``"certified"`` (the rounded solution of
+        :meth:`certify`, certified or not: ``summary.init`` says which). ``robust``: ``"none"``,
+        ``"huber"``, ``"cauchy"`` or ``"gnc"``, with the threshold ``robust_threshold`` on √(rᵀΩr) (default √χ²_d of
         ``inlier_probability``) and the known inliers ``"odometry"`` (edges between consecutive
         ids) or ``"none"``. ``max_iterations``: Levenberg-Marquardt iterations per solve.
         ``covariance``: also the marginal covariances at the optimum (of the edges kept: a robust
@@ -364,10 +507,11 @@ class PoseGraph:
             raise ValueError(f"inlier_probability must be in (0, 1), got {inlier_probability}")
         _require_core()
         d, ids, poses, values_given, a, b, z, info = self._arrays()
-        P, k = (7, 6) if d == 3 else (3, 3)
-        prior_ids = self._cat(self._prior_ids, (0,), np.int64)
-        prior_z = self._cat(self._prior_z, (0, P), np.float64)
-        prior_info = self._cat(self._prior_info, (0, k, k), np.float64)
+        if init == "certified" and not getattr(_kinema_pgo, "has_certify", False):
+            raise RuntimeError(
+                'kinema was built without Spectra: init="certified" is not available (install libspectra-dev)'
+            )
+        prior_ids, prior_z, prior_info = self._priors(d)
         fixed = np.array(sorted(self._fixed), dtype=np.int64)
         out_poses, s, cov = _kinema_pgo.optimize(
             d,
@@ -391,8 +535,7 @@ class PoseGraph:
             int(threads),
             bool(covariance),
         )
-        if not values_given:
-            ids = np.array(sorted(set(a.tolist()) | set(b.tolist())), dtype=np.int64)
+        ids = self._result_ids(ids, values_given, a, b)
         out = np.asarray(out_poses, dtype=np.float64)
         batch: Pose = SE3.from_parameters(out) if d == 3 else SE2.from_xytheta(out)
         summary = PoseGraphSummary(

@@ -1,8 +1,10 @@
 // The module kinema._kinema_pgo: pose-graph optimisation (include/kinema/pgo/) for
 // kinema.PoseGraph (python/kinema/pgo.py). The graph travels as NumPy arrays, becomes a
 // kinema::io::PoseGraph here and goes through the same kinema::pgo::optimize_pose_graph and
-// marginal_covariances as `kinema pgo`, with the GIL released. A module of its own, built only
-// with Ceres and against Ceres's Eigen (python/CMakeLists.txt says why).
+// marginal_covariances as `kinema pgo`, with the GIL released; with Spectra (KINEMA_HAVE_SPECTRA),
+// also kinema::pgo::certify_pose_graph (docs/certified-pose-graph.md) for PoseGraph.certify() and
+// optimize(init="certified"). A module of its own, built only with Ceres and against Ceres's
+// Eigen (python/CMakeLists.txt says why).
 //
 // Pose parameters: 3-D (n, 7) tx ty tz qx qy qz qw; 2-D (n, 3) x y θ. Information matrices
 // (m, d, d) in kinema's tangent order (ρ, θ), g2o's. Python checks shapes, ids and positive
@@ -25,6 +27,9 @@
 #include "kinema/io/g2o.hpp"
 #include "kinema/pgo/covariance.hpp"
 #include "kinema/pgo/pose_graph.hpp"
+#ifdef KINEMA_HAVE_SPECTRA
+#include "kinema/pgo/certify.hpp"
+#endif
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -152,6 +157,43 @@ nb::tuple g2o_arrays(const io::PoseGraph<D>& g) {
       to_numpy(std::move(info), {m, std::size_t(d), std::size_t(d)}), to_numpy(std::move(fixed), {nf}));
 }
 
+// A prior on pose i (measurement Z, information Ω) is an edge from a vertex held at the identity,
+// r = Log(Z⁻¹ · I⁻¹ · T_i) = Log(Z⁻¹ T_i): a hidden vertex below every id (two below the
+// smallest, so that no prior is an odometry edge), fixed, and one edge per prior, appended to g.
+// With priors the hidden vertex is the anchor (no user pose is held unless fixed). Returns the
+// indices of the prior edges (known inliers for the robust costs).
+template <int D>
+std::vector<int> add_priors(io::PoseGraph<D>& g, const Ints& prior_ids, const Doubles& prior_poses,
+                            const Doubles& prior_information) {
+  constexpr int P = params_of(D), d = dof_of(D);
+  const std::size_t np = prior_ids.shape(0);
+  std::vector<int> edges;
+  if (np == 0) return edges;
+  require_shape(prior_poses, np, P, "prior poses");
+  if (prior_information.ndim() != 3 || prior_information.shape(0) != np)
+    throw std::invalid_argument("prior information: expected shape (" + std::to_string(np) + ", d, d)");
+  long long lowest = g.vertices.empty() ? 0 : g.vertices.front().id;
+  for (const auto& v : g.vertices) lowest = std::min<long long>(lowest, v.id);
+  const int hidden = to_id(lowest - 2, "the prior's hidden vertex id");
+  g.vertices.push_back({hidden, io::G2oPose<D>{}});
+  g.fixed.insert(hidden);
+  g.reindex();
+  for (std::size_t k = 0; k < np; ++k) {
+    io::G2oEdge<D> e;
+    e.from = hidden;
+    e.to = to_id(prior_ids.data()[k], "prior id");
+    if (!g.index_of.count(e.to))
+      throw std::invalid_argument("prior " + std::to_string(k) + ": vertex " + std::to_string(e.to) +
+                                  " is not in the graph");
+    e.measurement = pose_from<D>(prior_poses.data() + P * k);
+    e.information =
+        Eigen::Map<const Eigen::Matrix<double, d, d, Eigen::RowMajor>>(prior_information.data() + d * d * k);
+    edges.push_back(static_cast<int>(g.edges.size()));
+    g.edges.push_back(e);
+  }
+  return edges;
+}
+
 struct OptimizeArgs {
   std::string init, robust, known_inliers;
   double robust_threshold = 0, inlier_probability = 0.99;
@@ -165,7 +207,14 @@ nb::tuple optimize(io::PoseGraph<D> g, const Ints& prior_ids, const Doubles& pri
   constexpr int P = params_of(D), d = dof_of(D);
   namespace pgo = kinema::pgo;
   pgo::PoseGraphOptions opt;
-  opt.init = pgo::parse_init_kind(a.init);
+  // "certified": the certified optimum of the chordal cost as the start (as `kinema pgo --init
+  // certified`), then the ordinary solve from it.
+  const bool certified_start = a.init == "certified";
+  opt.init = pgo::parse_init_kind(certified_start ? "chordal" : a.init);
+#ifndef KINEMA_HAVE_SPECTRA
+  if (certified_start)
+    throw std::invalid_argument("init=\"certified\": kinema was built without Spectra (libspectra-dev)");
+#endif
   opt.robust = pgo::parse_robust_kind(a.robust);
   opt.known_inliers = pgo::parse_known_inliers(a.known_inliers);
   opt.robust_threshold = a.robust_threshold;
@@ -174,40 +223,28 @@ nb::tuple optimize(io::PoseGraph<D> g, const Ints& prior_ids, const Doubles& pri
   if (a.threads < 1) throw std::invalid_argument("threads must be >= 1");
   opt.solver.max_iterations = a.max_iterations;
   opt.solver.threads = a.threads;
-  const std::size_t n_user = g.vertices.size(), m_user = g.edges.size(), np = prior_ids.shape(0);
-  // A prior on pose i (measurement Z, information Ω) is an edge from a vertex held at the identity,
-  // r = Log(Z⁻¹ · I⁻¹ · T_i) = Log(Z⁻¹ T_i): a hidden vertex below every id (two below the
-  // smallest, so that no prior is an odometry edge), fixed, and one known-inlier edge per prior.
-  // With priors the hidden vertex is the anchor (no user pose is held unless fixed).
-  if (np > 0) {
-    require_shape(prior_poses, np, P, "prior poses");
-    if (prior_information.ndim() != 3 || prior_information.shape(0) != np)
-      throw std::invalid_argument("prior information: expected shape (" + std::to_string(np) + ", d, d)");
-    long long lowest = g.vertices.empty() ? 0 : g.vertices.front().id;
-    for (const auto& v : g.vertices) lowest = std::min<long long>(lowest, v.id);
-    const int hidden = to_id(lowest - 2, "the prior's hidden vertex id");
-    g.vertices.push_back({hidden, io::G2oPose<D>{}});
-    g.fixed.insert(hidden);
-    g.reindex();
-    for (std::size_t k = 0; k < np; ++k) {
-      io::G2oEdge<D> e;
-      e.from = hidden;
-      e.to = to_id(prior_ids.data()[k], "prior id");
-      if (!g.index_of.count(e.to))
-        throw std::invalid_argument("prior " + std::to_string(k) + ": vertex " + std::to_string(e.to) +
-                                    " is not in the graph");
-      e.measurement = pose_from<D>(prior_poses.data() + P * k);
-      e.information =
-          Eigen::Map<const Eigen::Matrix<double, d, d, Eigen::RowMajor>>(prior_information.data() + d * d * k);
-      opt.known_inlier_edges.push_back(static_cast<int>(g.edges.size()));
-      g.edges.push_back(e);
-    }
-  }
+  const std::size_t n_user = g.vertices.size(), m_user = g.edges.size();
+  opt.known_inlier_edges = add_priors(g, prior_ids, prior_poses, prior_information);
   pgo::PoseGraphSummary s;
   std::vector<pgo::PoseCovariance<D>> cov;
   {
     nb::gil_scoped_release release;
+#ifdef KINEMA_HAVE_SPECTRA
+    std::optional<pgo::CertifySummary> cert;
+    if (certified_start) {
+      pgo::CertifyOptions co;
+      co.threads = a.threads;
+      cert = pgo::certify_pose_graph(g, co);
+      opt.initialize = false;
+    }
+#endif
     s = pgo::optimize_pose_graph(g, opt);
+#ifdef KINEMA_HAVE_SPECTRA
+    if (cert) {
+      s.init = cert->certified ? "certified" : "relaxation (not certified)";
+      s.init_seconds = cert->total_seconds;
+    }
+#endif
     if (a.covariance) {
       pgo::CovarianceOptions co;
       co.excluded_edges = s.outliers;
@@ -249,6 +286,58 @@ nb::tuple optimize(io::PoseGraph<D> g, const Ints& prior_ids, const Doubles& pri
   }
   return nb::make_tuple(to_numpy(std::move(poses), {n_user, std::size_t(P)}), summary, covariances);
 }
+
+#ifdef KINEMA_HAVE_SPECTRA
+// kinema::pgo::certify_pose_graph on the graph (priors as in optimize): (poses of the user's
+// vertices, rounded; the certificate as a dict with the fields of `kinema pgo --certify --json`).
+template <int D>
+nb::tuple certify(io::PoseGraph<D> g, const Ints& prior_ids, const Doubles& prior_poses,
+                  const Doubles& prior_information, double tolerance, int max_rank, int threads) {
+  constexpr int P = params_of(D);
+  namespace pgo = kinema::pgo;
+  if (threads < 1) throw std::invalid_argument("threads must be >= 1");
+  pgo::CertifyOptions opt;
+  opt.eigenvalue_tolerance = tolerance;
+  opt.max_rank = max_rank;
+  opt.threads = threads;
+  const std::size_t n_user = g.vertices.size();
+  add_priors(g, prior_ids, prior_poses, prior_information);
+  pgo::CertifySummary s;
+  {
+    nb::gil_scoped_release release;
+    s = pgo::certify_pose_graph(g, opt);
+  }
+  std::vector<double> poses(n_user * P);
+  for (std::size_t k = 0; k < n_user; ++k) pose_to(g.vertices[k].pose, poses.data() + P * k);
+  nb::dict c;
+  c["certified"] = s.certified;
+  c["rank"] = s.rank;
+  c["lambda_min"] = s.lambda_min;
+  c["eigenvalue_tolerance"] = s.eigenvalue_tolerance;
+  c["relaxation_cost"] = s.relaxation_cost;
+  c["chordal_cost"] = s.rounded_cost;
+  c["suboptimality_bound"] = s.suboptimality_bound;
+  c["dual_lower_bound"] = s.dual_lower_bound;
+  c["init_seconds"] = s.init_seconds;
+  c["solve_seconds"] = s.solve_seconds;
+  c["certificate_seconds"] = s.certificate_seconds;
+  c["total_seconds"] = s.total_seconds;
+  nb::list levels;
+  for (const auto& l : s.levels) {
+    nb::dict d;
+    d["rank"] = l.rank;
+    d["cost"] = l.cost;
+    d["lambda_min"] = l.lambda_min;
+    d["certified"] = l.certified;
+    d["iterations"] = l.iterations;
+    d["newton_steps"] = l.newton_steps;
+    d["seconds"] = l.seconds;
+    levels.append(d);
+  }
+  c["levels"] = levels;
+  return nb::make_tuple(to_numpy(std::move(poses), {n_user, std::size_t(P)}), c);
+}
+#endif
 
 }  // namespace
 
@@ -316,4 +405,29 @@ NB_MODULE(_kinema_pgo, m) {
       "information"_a, "fixed"_a, "prior_ids"_a, "prior_poses"_a, "prior_information"_a, "init"_a, "robust"_a,
       "robust_threshold"_a, "inlier_probability"_a, "known_inliers"_a, "max_iterations"_a, "threads"_a, "covariance"_a,
       "Optimises a pose graph (kinema::pgo::optimize_pose_graph): (poses, summary, covariances or None).");
+#ifdef KINEMA_HAVE_SPECTRA
+  m.attr("has_certify") = true;
+  m.def(
+      "certify",
+      [](int dimension, const Ints& ids, const Doubles& poses, bool values_given, const Ints& from, const Ints& to,
+         const Doubles& measurements, const Doubles& information, const Ints& fixed, const Ints& prior_ids,
+         const Doubles& prior_poses, const Doubles& prior_information, double tolerance, int max_rank,
+         int threads) -> std::tuple<NpArray, nb::dict> {
+        nb::tuple t;
+        if (dimension == 3)
+          t = certify<3>(graph_from<3>(ids, poses, values_given, from, to, measurements, information, fixed), prior_ids,
+                         prior_poses, prior_information, tolerance, max_rank, threads);
+        else if (dimension == 2)
+          t = certify<2>(graph_from<2>(ids, poses, values_given, from, to, measurements, information, fixed), prior_ids,
+                         prior_poses, prior_information, tolerance, max_rank, threads);
+        else
+          throw std::invalid_argument("dimension must be 2 or 3");
+        return {nb::cast<NpArray>(t[0]), nb::cast<nb::dict>(t[1])};
+      },
+      "dimension"_a, "ids"_a, "poses"_a, "values_given"_a, "edge_from"_a, "edge_to"_a, "measurements"_a,
+      "information"_a, "fixed"_a, "prior_ids"_a, "prior_poses"_a, "prior_information"_a, "tolerance"_a, "max_rank"_a,
+      "threads"_a, "Certifies a pose graph (kinema::pgo::certify_pose_graph): (rounded poses, certificate).");
+#else
+  m.attr("has_certify") = false;
+#endif
 }
