@@ -35,11 +35,20 @@
 //      again, until no edge changes side (GNC, like any local method, can end where one edge
 //      more or less would be cheaper; on M3500 with 10 % false loop closures it had rejected a
 //      true one). The outliers reported are the edges left out of the last solve.
+//   6. kinema's addition: deletion test. An inlier that bent the map to fit it has a small s but
+//      a large deletion residual d_k (pose_graph_detail::deletion_residuals: twice the drop of the
+//      least-squares cost when it is left out, to first order); the inlier with the largest d_k,
+//      when d_k > c², leaves, and stays out (followed by the TLS descent again) only if the TLS
+//      cost went down; at most deletion_rounds edges.
+//   7. kinema's addition: chordal restart. The inliers solved from their own chordal relaxation,
+//      kept when their least-squares cost is not higher (Levenberg-Marquardt from a map that was
+//      bent stops early on the flat tail of the minimum).
 // Edges that cannot be outliers (KnownInliers): by default the odometry edges (consecutive ids),
 // plus any listed in known_inlier_edges. huber and cauchy apply their loss to the same edges. The
 // chordal start of a robust run is the relaxation over the known inliers (initialize_pose_graph).
 #pragma once
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -52,6 +61,7 @@
 
 #include "kinema/io/g2o.hpp"
 #include "kinema/pgo/chordal.hpp"
+#include "kinema/pgo/detail/sparse_inverse.hpp"
 #include "kinema/pgo/robust.hpp"
 #include "kinema/pgo/solver.hpp"
 #include "kinema/pgo/spanning_tree.hpp"
@@ -89,6 +99,10 @@ struct GncOptions {
   bool least_squares_first = false;
   // After the rounded solve (4. above): rounds of TLS descent at most (5. above).
   int polish_rounds = 10;
+  // After the TLS descent: inliers left out by the deletion test at most (6. above; 0: no test).
+  int deletion_rounds = 20;
+  // Last: the inliers solved again from their chordal relaxation (7. above), kept when lower.
+  bool chordal_restart = true;
   // Levenberg-Marquardt iterations at most of that first least-squares solve when it only tests
   // for outliers (least_squares_first false): without outliers it converges in a few (2 to 5 on
   // the public graphs from the chordal start); with them it crawls, and its result is dropped.
@@ -125,6 +139,8 @@ struct PoseGraphSummary : SolveSummary {
   double gnc_final_mu = 0;
   int polish_rounds = 0;             // TLS descent rounds that changed an edge (5. above)
   int polish_changes = 0;            // edges that changed side in them
+  int deletions = 0;                 // inliers left out by the deletion test (6. above)
+  bool chordal_restart = false;      // the inliers' solve from their chordal relaxation was kept (7. above)
   int known_inliers = 0;             // edges that could not be outliers
   std::vector<int> outliers;         // indices into g.edges, ascending
   std::vector<double> edge_weights;  // gnc: the weights of the last GNC step; huber/cauchy: ρ'(s); none: 1
@@ -148,6 +164,70 @@ inline void accumulate(SolveSummary& total, const SolveSummary& s) {
   total.successful_steps += s.successful_steps;
   total.solve_seconds += s.solve_seconds;
   total.solve_cpu_seconds += s.solve_cpu_seconds;
+}
+
+// The deletion residual of every candidate edge with weight 1 (0 for the others), at the current
+// values of the problem: with J the Jacobian of the whitened residuals of the edges of weight 1,
+// Σ = (JᵀJ)⁻¹, and e_k, J_k the rows of edge k,
+//     d_k = e_kᵀ (I − J_k Σ J_kᵀ)⁻¹ e_k,
+// twice the drop of the least-squares cost when edge k is left out and the rest solved again, to
+// first order (for linear least squares it is exact: the leave-one-out identity of regression
+// diagnostics, Cook & Weisberg, "Residuals and Influence in Regression", 1982, section 2.2). The
+// blocks of Σ it needs (J_k touches the two poses of the edge) lie on the pattern of the factor
+// of JᵀJ (detail/sparse_inverse.hpp). An edge whose removal would leave a pose undetermined
+// (I − J_k Σ J_kᵀ singular) gets 0; a singular JᵀJ gives none at all (an empty vector).
+template <int D>
+std::vector<double> deletion_residuals(PoseGraphProblem<D>& problem, const std::vector<WeightedLoss>& weights,
+                                       const std::vector<char>& candidate) {
+  constexpr int kDoF = PoseTraits<D>::kDoF;
+  using Mat = Eigen::Matrix<double, kDoF, kDoF>;
+  const int m = static_cast<int>(candidate.size());
+  std::vector<char> is_anchor(problem.values().size(), 0);
+  for (int a = 0; a < static_cast<int>(problem.values().size()); ++a)
+    is_anchor[a] = problem.problem().IsParameterBlockConstant(problem.values()[a].data()) ? 1 : 0;
+  std::vector<double*> free_blocks;
+  for (size_t v = 0; v < problem.values().size(); ++v)
+    if (!is_anchor[v]) free_blocks.push_back(problem.values()[v].data());
+  ::ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = free_blocks;
+  eo.apply_loss_function = true;  // the edges of weight 0 give rows of zeros: J is the inliers'
+  ::ceres::CRSMatrix crs;
+  std::vector<double> r;
+  double cost = 0;
+  if (!problem.problem().Evaluate(eo, &cost, &r, nullptr, &crs)) return {};
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> J(
+      crs.num_rows, crs.num_cols, static_cast<Eigen::Index>(crs.values.size()), crs.rows.data(), crs.cols.data(),
+      crs.values.data());
+  const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(J.transpose()) * J;
+  std::vector<double> out(m, 0.0);
+  try {
+    const covariance_detail::SparseInverse inv(H, 1e-14);
+    std::vector<int> cols;
+    for (int k = 0; k < m; ++k) {
+      if (!candidate[k] || weights[k].weight != 1.0) continue;
+      cols.clear();
+      for (int row = kDoF * k; row < kDoF * (k + 1); ++row)
+        for (int p = crs.rows[row]; p < crs.rows[row + 1]; ++p) cols.push_back(crs.cols[p]);
+      std::sort(cols.begin(), cols.end());
+      cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
+      const int nc = static_cast<int>(cols.size());
+      Eigen::MatrixXd Jk = Eigen::MatrixXd::Zero(kDoF, nc), S(nc, nc);
+      for (int row = 0; row < kDoF; ++row)
+        for (int p = crs.rows[kDoF * k + row]; p < crs.rows[kDoF * k + row + 1]; ++p)
+          Jk(row, std::lower_bound(cols.begin(), cols.end(), crs.cols[p]) - cols.begin()) = crs.values[p];
+      for (int a = 0; a < nc; ++a)
+        for (int b = 0; b <= a; ++b) S(a, b) = S(b, a) = inv.inverse(cols[a], cols[b]);
+      const Mat M = Mat::Identity() - Jk * S * Jk.transpose();
+      const Eigen::SelfAdjointEigenSolver<Mat> eig(0.5 * (M + M.transpose()));
+      if (!(eig.eigenvalues().minCoeff() > 1e-9)) continue;
+      const Eigen::Matrix<double, kDoF, 1> e = Eigen::Map<const Eigen::Matrix<double, kDoF, 1>>(r.data() + kDoF * k);
+      const Eigen::Matrix<double, kDoF, 1> u = eig.eigenvectors().transpose() * e;
+      out[k] = u.dot(eig.eigenvalues().cwiseInverse().cwiseProduct(u));
+    }
+  } catch (const std::runtime_error&) {
+    return {};
+  }
+  return out;
 }
 
 }  // namespace pose_graph_detail
@@ -377,18 +457,81 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
       // TLS descent: an outlier that fits (s ≤ c²) lowers the TLS cost by rejoining, an inlier
       // with s > c² by leaving; reclassify, solve again, until no edge changes side. Each round
       // lowers ½ Σ min(s, c²), so this ends (at most polish_rounds rounds).
-      for (int round = 0; round < opt.gnc.polish_rounds; ++round) {
-        int changed = 0;
-        for (int k = 0; k < m; ++k) {
-          if (!candidate[k]) continue;
-          const double w = s[k] <= c2 ? 1.0 : 0.0;
-          changed += w != weights[k].weight ? 1 : 0;
-          weights[k].weight = w;
+      auto tls_descent = [&] {
+        for (int round = 0; round < opt.gnc.polish_rounds; ++round) {
+          int changed = 0;
+          for (int k = 0; k < m; ++k) {
+            if (!candidate[k]) continue;
+            const double w = s[k] <= c2 ? 1.0 : 0.0;
+            changed += w != weights[k].weight ? 1 : 0;
+            weights[k].weight = w;
+          }
+          if (changed == 0) break;
+          ++out.polish_rounds;
+          out.polish_changes += changed;
+          solve(opt.solver.max_iterations);
         }
-        if (changed == 0) break;
-        ++out.polish_rounds;
-        out.polish_changes += changed;
+      };
+      tls_descent();
+      // Deletion test: an inlier that bends the map to fit it has a small s but a large deletion
+      // residual (below); the one with the largest, when above c², leaves, and stays out only if
+      // the TLS cost of the re-solved graph is lower.
+      auto tls_cost = [&] {
+        double sum = 0;
+        for (int k = 0; k < m; ++k) sum += candidate[k] ? std::min(s[k], c2) : s[k];
+        return 0.5 * sum;
+      };
+      for (int round = 0; round < opt.gnc.deletion_rounds; ++round) {
+        const std::vector<double> deletion = pose_graph_detail::deletion_residuals(problem, weights, candidate);
+        const auto worst = std::max_element(deletion.begin(), deletion.end());
+        if (worst == deletion.end() || !(*worst > c2)) break;
+        const int k = static_cast<int>(worst - deletion.begin());
+        const double before = tls_cost();
+        const std::vector<typename PoseTraits<D>::Storage> values = problem.values();
+        const std::vector<double> s_before = s;
+        const SolveSummary last_before = last;
+        weights[k].weight = 0.0;
         solve(opt.solver.max_iterations);
+        if (!(tls_cost() < before)) {  // not lower: back to where the test started, and stop
+          weights[k].weight = 1.0;
+          std::copy(values.begin(), values.end(), problem.values().begin());
+          s = s_before;
+          last = last_before;
+          break;
+        }
+        ++out.deletions;
+        tls_descent();
+      }
+      // The inliers' least-squares optimum from their chordal relaxation, as a run without the
+      // outliers would start: the solves above start where the last one stopped, and on the flat
+      // tail of a minimum that the map reached bent (by outliers since left out) Levenberg-Marquardt
+      // stops early. Kept when its least-squares cost over the inliers is not higher.
+      if (opt.gnc.chordal_restart) {
+        auto inlier_sum = [&] {
+          double sum = 0;
+          for (int k = 0; k < m; ++k)
+            if (!candidate[k] || weights[k].weight == 1.0) sum += s[k];
+          return sum;
+        };
+        io::PoseGraph<D> inliers = g;  // g still holds the initial values
+        inliers.edges.clear();
+        for (int k = 0; k < m; ++k)
+          if (!candidate[k] || weights[k].weight == 1.0) inliers.edges.push_back(g.edges[k]);
+        chordal_initialization(inliers);
+        const double before = inlier_sum();
+        const std::vector<typename PoseTraits<D>::Storage> values = problem.values();
+        const std::vector<double> s_before = s;
+        const SolveSummary last_before = last;
+        for (size_t v = 0; v < inliers.vertices.size(); ++v)
+          problem.values()[v] = PoseTraits<D>::group(inliers.vertices[v].pose).storage();
+        solve(opt.solver.max_iterations);
+        if (!(inlier_sum() <= before)) {
+          std::copy(values.begin(), values.end(), problem.values().begin());
+          s = s_before;
+          last = last_before;
+        } else {
+          out.chordal_restart = true;
+        }
       }
       for (int k = 0; k < m; ++k)
         if (candidate[k] && weights[k].weight == 0.0) out.outliers.push_back(k);
