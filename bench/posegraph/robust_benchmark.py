@@ -4,6 +4,7 @@
 usage: python bench/posegraph/robust_benchmark.py [--kinema build/apps/kinema/kinema]
            [--data ../shared/data/posegraph] [--sets sphere2500,parking-garage,intel,M3500]
            [--fractions 0.1,0.3,0.5,0.7] [--seed 2026] [--repeats 1] [--out table.md]
+           [--time-limit SECONDS]
 
 Run it with an interpreter that has `gtsam` and numpy (bench/README.md). For each data set:
   1. the outlier-free optimum: `kinema pgo SET.g2o --robust none --init chordal` (the reference);
@@ -21,11 +22,17 @@ Run it with an interpreter that has `gtsam` and numpy (bench/README.md). For eac
      of the edges reported as outliers (kinema: its summary; GTSAM: weight < 0.5), and the time:
      kinema's initialisation + solves (`init_seconds + solve_seconds` of --json, process wall time
      of the work itself, file reading excluded), GTSAM's optimizer construction + optimize().
+The cases run fraction by fraction (every set at 10 %, then every set at 30 %, ...), so that a run
+stopped early has the lower fractions of every set; the table lists them set by set.
+--time-limit S stops a run of either tool that takes longer than S seconds of wall time (GTSAM runs
+in a child process for this): its row then has no errors, "stopped" and "> S" as its time, and the
+ratio is a lower bound when GTSAM was stopped (an upper bound when kinema was).
 """
 
 import argparse
 import json
 import math
+import multiprocessing
 import os
 import statistics
 import subprocess
@@ -138,11 +145,35 @@ def gtsam_gnc(graph_path, start_path, d3):
     return values_poses(result, d3), flagged, wall, cpu
 
 
-def kinema_run(exe, path, tmp, extra, tag):
+def _gtsam_child(conn, graph_path, start_path, d3):
+    conn.send(gtsam_gnc(graph_path, start_path, d3))
+    conn.close()
+
+
+def gtsam_gnc_limited(graph_path, start_path, d3, limit):
+    """gtsam_gnc, in a child process stopped after `limit` seconds (None when it was)."""
+    if not limit:
+        return gtsam_gnc(graph_path, start_path, d3)
+    parent, child = multiprocessing.Pipe(duplex=False)
+    proc = multiprocessing.get_context("fork").Process(target=_gtsam_child, args=(child, graph_path, start_path, d3))
+    proc.start()
+    child.close()
+    result = parent.recv() if parent.poll(limit) else None
+    if result is None:
+        proc.kill()
+    proc.join()
+    return result
+
+
+def kinema_run(exe, path, tmp, extra, tag, limit=None):
+    """kinema pgo's JSON summary and output file, or None when it ran past `limit` seconds."""
     js = os.path.join(tmp, tag + ".json")
     out = os.path.join(tmp, tag + ".g2o")
     cmd = [exe, "pgo", path, "--quiet", "--json", js, "--output", out] + extra
-    r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=limit or None)
+    except subprocess.TimeoutExpired:
+        return None
     if r.returncode not in (0, 3):
         raise RuntimeError(f"{' '.join(cmd)}: exit {r.returncode}: {r.stderr}")
     with open(js) as f:
@@ -157,25 +188,32 @@ def main():
     ap.add_argument("--fractions", default="0.1,0.3,0.5,0.7")
     ap.add_argument("--seed", type=int, default=2026)
     ap.add_argument("--repeats", type=int, default=1, help="timed runs of each optimiser (median)")
+    ap.add_argument("--time-limit", type=float, default=0, help="seconds per run of either tool (0: none)")
     ap.add_argument("--out")
     a = ap.parse_args()
     if not os.path.isdir(a.data):
         print(f"no data folder at {a.data}: nothing to benchmark")
         return 0
+    limit = a.time_limit or None
     rows = []
     load_before = os.getloadavg()
+    sets = a.sets.split(",")
     with tempfile.TemporaryDirectory() as tmp:
-        for name in a.sets.split(","):
+        refs = {}
+        for name in sets:
             path = os.path.join(a.data, name + ".g2o")
             if not os.path.exists(path):
                 print(f"skipping {name}: {path} not found")
                 continue
-            d3 = is_3d(path)
-            _, ref_path = kinema_run(a.kinema, path, tmp, ["--robust", "none", "--init", "chordal"], "ref")
+            _, ref_path = kinema_run(a.kinema, path, tmp, ["--robust", "none", "--init", "chordal"], "ref-" + name)
             ref = read_poses(ref_path)
             pos = np.array([t for t, _ in ref.values()])
-            extent = float((pos.max(axis=0) - pos.min(axis=0)).max())
-            for fraction in (float(x) for x in a.fractions.split(",")):
+            refs[name] = (path, is_3d(path), ref, float((pos.max(axis=0) - pos.min(axis=0)).max()))
+        for fraction in (float(x) for x in a.fractions.split(",")):
+            for name in sets:
+                if name not in refs:
+                    continue
+                path, d3, ref, extent = refs[name]
                 bad = os.path.join(tmp, "corrupt.g2o")
                 truth_path = os.path.join(tmp, "truth.json")
                 subprocess.run(
@@ -190,68 +228,73 @@ def main():
                 k_runs, g_runs = [], []
                 for r in range(a.repeats):
                     extra = ["--robust", "gnc"] + (["--write-initial", start] if r == 0 else [])
-                    k_runs.append(kinema_run(a.kinema, bad, tmp, extra, "gnc"))
-                    g_runs.append(gtsam_gnc(bad, start, d3))
-                k, k_out = k_runs[0]
-                k_err = pose_errors(read_poses(k_out), ref)
-                k_p, k_r = precision_recall([o["edge"] for o in k["outliers"]], false)
-                g_poses, g_flagged = g_runs[0][0], g_runs[0][1]
-                g_err = pose_errors(g_poses, ref)
-                g_p, g_r = precision_recall(g_flagged, false)
-                k_t = statistics.median(x[0]["init_seconds"] + x[0]["solve_seconds"] for x in k_runs)
-                k_c = statistics.median(x[0]["init_seconds"] + x[0]["solve_cpu_seconds"] for x in k_runs)
-                g_t = statistics.median(x[2] for x in g_runs)
-                g_c = statistics.median(x[3] for x in g_runs)
-                for tool, err, p, rc, t, c, extra in [
-                    (
-                        "kinema",
-                        k_err,
-                        k_p,
-                        k_r,
-                        k_t,
-                        k_c,
-                        {"gnc_steps": k["gnc_iterations"], "converged": k["converged"]},
-                    ),
-                    ("GTSAM", g_err, g_p, g_r, g_t, g_c, {}),
-                ]:
-                    row = {
-                        "set": name,
-                        "false_fraction": fraction,
-                        "false_edges": len(false),
-                        "tool": tool,
-                        **err,
-                        "t_rms_rel": err["t_rms"] / extent,
-                        "precision": p,
-                        "recall": rc,
-                        "seconds": t,
-                        "cpu_seconds": c,
-                        **extra,
+                    k_runs.append(kinema_run(a.kinema, bad, tmp, extra, "gnc", limit))
+                    g_runs.append(gtsam_gnc_limited(bad, start, d3, limit))
+                base = {"set": name, "false_fraction": fraction, "false_edges": len(false)}
+                if all(k_runs):
+                    k, k_out = k_runs[0]
+                    k_p, k_r = precision_recall([o["edge"] for o in k["outliers"]], false)
+                    k_row = {
+                        **pose_errors(read_poses(k_out), ref),
+                        "precision": k_p,
+                        "recall": k_r,
+                        "seconds": statistics.median(x[0]["init_seconds"] + x[0]["solve_seconds"] for x in k_runs),
+                        "cpu_seconds": statistics.median(
+                            x[0]["init_seconds"] + x[0]["solve_cpu_seconds"] for x in k_runs
+                        ),
+                        "gnc_steps": k["gnc_iterations"],
+                        "converged": k["converged"],
                     }
+                else:
+                    k_row = {"stopped": limit}
+                if all(g_runs):
+                    g_poses, g_flagged = g_runs[0][0], g_runs[0][1]
+                    g_p, g_r = precision_recall(g_flagged, false)
+                    g_row = {
+                        **pose_errors(g_poses, ref),
+                        "precision": g_p,
+                        "recall": g_r,
+                        "seconds": statistics.median(x[2] for x in g_runs),
+                        "cpu_seconds": statistics.median(x[3] for x in g_runs),
+                    }
+                else:
+                    g_row = {"stopped": limit}
+                for tool, row in (("kinema", k_row), ("GTSAM", g_row)):
+                    row = {**base, "tool": tool, **row}
+                    if "t_rms" in row:
+                        row["t_rms_rel"] = row["t_rms"] / extent
                     rows.append(row)
                     print(json.dumps(row), flush=True)
-                    write_table(rows, a.out, load_before)
-    write_table(rows, a.out, load_before, final=True)
+                write_table(rows, a.out, load_before, sets)
+    write_table(rows, a.out, load_before, sets, final=True)
     return 0
 
 
-def write_table(rows, out, load_before, final=False):
-    """The table of the rows so far (kinema and GTSAM rows in pairs), printed at the end and
-    written to `out` after every case, so that a long run leaves its partial results."""
+def write_table(rows, out, load_before, sets, final=False):
+    """The table of the rows so far (kinema and GTSAM rows in pairs, set by set), printed at the
+    end and written to `out` after every case, so that a long run leaves its partial results."""
     lines = [
         "| data set | false | tool | t err max | t err RMS | RMS / extent | rot err max [rad] | rot err RMS "
         "| precision | recall | time s | CPU s | GTSAM / kinema (wall, CPU) |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for k, g in zip(rows[::2], rows[1::2]):
-        for r in (k, g):
+    pairs = sorted(zip(rows[::2], rows[1::2]), key=lambda p: (sets.index(p[0]["set"]), p[0]["false_fraction"]))
+    for k, g in pairs:
+        if "stopped" in k or "stopped" in g:
+            bound = ">" if "stopped" in g else "<"
+            ratio = (
+                "-"
+                if "stopped" in k and "stopped" in g
+                else bound + " %.1fx (wall)" % ((g.get("seconds") or g["stopped"]) / (k.get("seconds") or k["stopped"]))
+            )
+        else:
             ratio = "%.1fx, %.1fx" % (g["seconds"] / k["seconds"], g["cpu_seconds"] / k["cpu_seconds"])
-            lines.append(
-                "| %s | %d%% (%d) | %s | %.2e | %.2e | %.1e | %.2e | %.2e | %.3f | %.3f | %.2f | %.2f | %s |"
-                % (
-                    r["set"],
-                    round(100 * r["false_fraction"]),
-                    r["false_edges"],
-                    r["tool"],
+        for r in (k, g):
+            head = "| %s | %d%% (%d) | %s |" % (r["set"], round(100 * r["false_fraction"]), r["false_edges"], r["tool"])
+            if "stopped" in r:
+                body = " stopped | | | | | | | > %.0f | | %s |" % (r["stopped"], ratio if r is k else "")
+            else:
+                body = " %.2e | %.2e | %.1e | %.2e | %.2e | %.3f | %.3f | %.2f | %.2f | %s |" % (
                     r["t_max"],
                     r["t_rms"],
                     r["t_rms_rel"],
@@ -263,7 +306,7 @@ def write_table(rows, out, load_before, final=False):
                     r["cpu_seconds"],
                     ratio if r is k else "",
                 )
-            )
+            lines.append(head + body)
     load = os.getloadavg()[0]
     table = "\n".join(lines) + f"\n\nload average (1 min) at the start {load_before[0]:.1f}, now {load:.1f}\n"
     if final:
