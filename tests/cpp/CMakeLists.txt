@@ -107,10 +107,19 @@ endforeach()
 kinema_add_test(test_so3 test_so3.cpp)
 kinema_add_test(test_euler test_euler.cpp)
 # The batched conversions (Euler angles, rotation vectors), with std:: math and (where glibc has it) with libmvec.
+# Their block loops run in the widest instruction set the CPU has (core/vector_math.hpp): the
+# std:: build runs again with the AVX2 and the baseline loops, each bit for bit against the scalar
+# core. Compiled as the Python module compiles them (-O3 in the optimised builds, where the loops
+# are vectorised, which -O1 does not; -fno-math-errno, so that the square roots are vectorised too).
+set(kinema_batch_options -fno-math-errno $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
 kinema_add_test(test_batch_conversions test_batch_conversions.cpp)
+target_compile_options(test_batch_conversions PRIVATE ${kinema_batch_options})
+kinema_discover_tests(test_batch_conversions TEST_SUFFIX .std_avx2 PROPERTIES ENVIRONMENT KINEMA_VECTOR_MATH=avx2)
+kinema_discover_tests(test_batch_conversions TEST_SUFFIX .baseline PROPERTIES ENVIRONMENT KINEMA_VECTOR_MATH=scalar)
 include(${PROJECT_SOURCE_DIR}/cmake/libmvec.cmake)
 if(KINEMA_HAVE_GLIBC_LIBMVEC)
   kinema_add_test(test_batch_conversions_libmvec test_batch_conversions.cpp)
+  target_compile_options(test_batch_conversions_libmvec PRIVATE ${kinema_batch_options})
   kinema_use_libmvec(test_batch_conversions_libmvec)
   # Clang uses libmvec only when optimising (core/vector_math.hpp): -O1 in its unoptimised builds
   # (the sanitizer build), so that this test runs the libmvec code there too.

@@ -1,7 +1,8 @@
 // rotation/euler_batch.hpp and rotation/rotvec_batch.hpp against the scalar conversions. Built
 // twice (tests/cpp/CMakeLists.txt): test_batch_conversions with std:: math, where a batch must
 // equal SO3::from_euler / quaternion_to_euler / SO3::from_rotation_vector / SO3::log to the last
-// bit, and test_batch_conversions_libmvec with KINEMA_USE_LIBMVEC (when glibc has it), where
+// bit, in each instruction set the block loops are compiled for (run once per KINEMA_VECTOR_MATH
+// setting), and test_batch_conversions_libmvec with KINEMA_USE_LIBMVEC (when glibc has it), where
 // glibc's vector routines may differ by a few ulp.
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include <cstdlib>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <kinema/kinema.hpp>
@@ -38,18 +40,35 @@ std::vector<double> test_angles(std::size_t n, unsigned seed) {
   return a;
 }
 
-TEST(EulerBatch, FromEulerEqualsTheScalarConversionForEverySequence) {
-  std::printf("vector math: %s\n", vector_math::implementation());
+TEST(BatchTargets, TheBlockLoopsRunTheInstructionSetAskedForWhereTheCpuHasIt) {
+  std::printf("vector math: %s, block loops: %s\n", vector_math::implementation(), vector_math::block_target());
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  // Each run must exercise what its environment asks for (tests/cpp/CMakeLists.txt runs the
+  // widest, "avx2" and "scalar"), else the bit-for-bit checks would pass on the baseline loops
+  // and prove nothing about the others.
+  const char* env = std::getenv("KINEMA_VECTOR_MATH");
+  const std::string want = env ? env : "";
+  __builtin_cpu_init();
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool avx512 = __builtin_cpu_supports("avx512f");
+  const std::string expected = want == "scalar"           ? "baseline"
+                               : avx512 && want != "avx2" ? "avx512"
+                               : avx2                     ? "avx2"
+                                                          : "baseline";
+  EXPECT_EQ(vector_math::block_target(), expected);
 #ifdef KINEMA_USE_LIBMVEC
   // The libmvec build runs libmvec wherever the CPU has AVX2 and the environment does not ask for
-  // the std:: loops (else these tests would pass on the scalar path and prove nothing).
-  const char* env = std::getenv("KINEMA_VECTOR_MATH");
-  __builtin_cpu_init();
-  const bool want_scalar = env && std::string(env) == "scalar";
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && !want_scalar) {
-    EXPECT_STRNE(vector_math::implementation(), "scalar");
+  // the std:: loops.
+  if (expected != "baseline") {
+    EXPECT_STREQ(vector_math::implementation(), expected.c_str());
   }
+#else
+  EXPECT_STREQ(vector_math::implementation(), "scalar");
 #endif
+#endif
+}
+
+TEST(EulerBatch, FromEulerEqualsTheScalarConversionForEverySequence) {
   for (const std::string& seq : test::all_sequences()) {
     const EulerSequence s(seq);
     for (std::size_t n : {1u, 7u, 8u, 9u, 255u, 256u, 257u, 1000u}) {

@@ -1,5 +1,5 @@
 // sin/cos, atan2 and hypot over arrays, for the batched conversions (rotation/euler_batch.hpp,
-// rotation/rotvec_batch.hpp).
+// rotation/rotvec_batch.hpp), and the run-time choice of instruction set for their block loops.
 //
 // By default these loop over std::sin, std::cos, std::atan2 and std::hypot, so results equal the
 // scalar core's. Compiled with KINEMA_USE_LIBMVEC (x86-64 with glibc ≥ 2.35; link with -lmvec)
@@ -12,21 +12,33 @@
 // (NaN in, NaN out; atan2's signed zeros). A tail shorter than the vector width is padded and
 // goes through the same routine, so an element's result does not depend on its place in a batch.
 // float stays scalar.
+//
+// The block loops around those calls (the square roots, divisions and products of the
+// conversions) run through with_widest_target: on x86-64 with GCC or Clang they are compiled for
+// AVX-512F, for AVX2 and for the baseline, and the widest the CPU has runs (the same choice and
+// the same KINEMA_VECTOR_MATH narrowing as the vector math, with or without libmvec). Those
+// functions are compiled without floating-point contraction (no fused multiply-add), and
+// +, −, ×, ÷ and √ are correctly rounded in every width, so each target gives the scalar core's
+// results bit for bit (the tests run each target the CPU has). Square roots vectorise only where
+// the translation unit is compiled with -fno-math-errno (the Python module is).
 #pragma once
 
 #include <cmath>
 #include <cstddef>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define KINEMA_HAVE_TARGET_DISPATCH 1
+#include <cstdlib>
+#include <string_view>
+#endif
+
 // Not with Clang without optimisation: Clang 14 at -O0 passes the __m256d/__m512d arguments of a
 // call from a target("avx2")/("avx512f") function in memory, where libmvec reads registers
 // (atan2(y, x) came out as atan2(x, y)); from -O1 on it passes them in registers.
-#if defined(KINEMA_USE_LIBMVEC) && defined(__x86_64__) && defined(__GLIBC__) && \
-    (defined(__GNUC__) || defined(__clang__)) && !(defined(__clang__) && !defined(__OPTIMIZE__))
+#if defined(KINEMA_USE_LIBMVEC) && defined(KINEMA_HAVE_TARGET_DISPATCH) && defined(__GLIBC__) && \
+    !(defined(__clang__) && !defined(__OPTIMIZE__))
 #define KINEMA_HAVE_LIBMVEC 1
 #include <immintrin.h>
-
-#include <cstdlib>
-#include <string_view>
 
 // Functions that use AVX-512 or AVX2 registers, in a translation unit compiled for baseline
 // x86-64. The declarations below carry them too: Clang rejects a call that passes a vector type
@@ -45,6 +57,29 @@ KINEMA_VM_AVX512 __m512d _ZGVeN8v_cos(__m512d);
 KINEMA_VM_AVX512 __m512d _ZGVeN8vv_atan2(__m512d, __m512d);
 KINEMA_VM_AVX512 __m512d _ZGVeN8vv_hypot(__m512d, __m512d);
 }
+#endif
+
+// KINEMA_LOOP_BODY marks the lambda given to with_widest_target (always inlined, so that its loops
+// are compiled for each target); KINEMA_FP_CONTRACT_OFF opens the body of such a lambda. GCC
+// contracts a·b + c into a fused multiply-add late, per function: the target functions below turn
+// it off (optimize attribute). Clang decides per expression in the front end: the pragma turns it
+// off inside the lambda.
+#if defined(KINEMA_HAVE_TARGET_DISPATCH)
+#define KINEMA_LOOP_BODY __attribute__((always_inline))
+#if defined(__clang__)
+#define KINEMA_FP_CONTRACT_OFF _Pragma("clang fp contract(off)")
+#define KINEMA_TARGET_AVX512 __attribute__((target("avx512f")))
+#define KINEMA_TARGET_AVX2 __attribute__((target("avx2")))
+#define KINEMA_TARGET_BASELINE
+#else
+#define KINEMA_FP_CONTRACT_OFF
+#define KINEMA_TARGET_AVX512 __attribute__((target("avx512f"), optimize("fp-contract=off")))
+#define KINEMA_TARGET_AVX2 __attribute__((target("avx2"), optimize("fp-contract=off")))
+#define KINEMA_TARGET_BASELINE __attribute__((optimize("fp-contract=off")))
+#endif
+#else
+#define KINEMA_LOOP_BODY
+#define KINEMA_FP_CONTRACT_OFF
 #endif
 
 namespace kinema::vector_math {
@@ -69,14 +104,15 @@ void hypot(const S* x, const S* y, S* out, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) out[i] = std::hypot(x[i], y[i]);
 }
 
-#ifdef KINEMA_HAVE_LIBMVEC
+#ifdef KINEMA_HAVE_TARGET_DISPATCH
 namespace detail {
 
 enum class Isa { scalar, avx2, avx512 };
 
 // The widest instruction set the CPU has. KINEMA_VECTOR_MATH in the environment (read once)
-// narrows it: "scalar" selects the std:: loops, e.g. to reproduce the scalar core's results bit
-// for bit; "avx2" the AVX2 routines where the CPU has them (the tests run both widths).
+// narrows it: "scalar" selects the std:: loops and the baseline block loops, e.g. to reproduce
+// the scalar core's results bit for bit; "avx2" the AVX2 routines where the CPU has them (the
+// tests run every width).
 inline Isa isa() {
   static const Isa best = [] {
     const char* env = std::getenv("KINEMA_VECTOR_MATH");
@@ -89,6 +125,61 @@ inline Isa isa() {
   }();
   return best;
 }
+
+// f() in a function compiled for each instruction set (f, a KINEMA_LOOP_BODY lambda, is inlined
+// into it).
+template <class F>
+KINEMA_TARGET_AVX512 auto on_avx512(const F& f) {
+  return f();
+}
+template <class F>
+KINEMA_TARGET_AVX2 auto on_avx2(const F& f) {
+  return f();
+}
+template <class F>
+KINEMA_TARGET_BASELINE auto on_baseline(const F& f) {
+  return f();
+}
+
+}  // namespace detail
+#endif
+
+// Runs f, a lambda declared KINEMA_LOOP_BODY whose body starts with KINEMA_FP_CONTRACT_OFF, with
+// its loops compiled for the widest instruction set the CPU has (detail::isa()), or as they are
+// where there is no choice to make.
+template <class F>
+auto with_widest_target(const F& f) {
+#ifdef KINEMA_HAVE_TARGET_DISPATCH
+  switch (detail::isa()) {
+    case detail::Isa::avx512:
+      return detail::on_avx512(f);
+    case detail::Isa::avx2:
+      return detail::on_avx2(f);
+    default:
+      return detail::on_baseline(f);
+  }
+#else
+  return f();
+#endif
+}
+
+// The instruction set with_widest_target runs: "avx512", "avx2" or "baseline".
+inline const char* block_target() {
+#ifdef KINEMA_HAVE_TARGET_DISPATCH
+  switch (detail::isa()) {
+    case detail::Isa::avx512:
+      return "avx512";
+    case detail::Isa::avx2:
+      return "avx2";
+    default:
+      break;
+  }
+#endif
+  return "baseline";
+}
+
+#ifdef KINEMA_HAVE_LIBMVEC
+namespace detail {
 
 // Runs block(in, out), which processes exactly W elements at the given pointers, over n elements:
 // full blocks in place, then the tail through a buffer padded with copies of its last element.
