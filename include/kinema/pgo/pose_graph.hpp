@@ -517,15 +517,24 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         inliers.edges.clear();
         for (int k = 0; k < m; ++k)
           if (!candidate[k] || weights[k].weight == 1.0) inliers.edges.push_back(g.edges[k]);
-        chordal_initialization(inliers);
+        // Without a chordal start for the inliers (their graph no longer connects every vertex to
+        // an anchor, or its systems cannot be factorised) the result stays as it is.
+        bool have_start = true;
+        try {
+          chordal_initialization(inliers);
+        } catch (const std::exception&) {
+          have_start = false;
+        }
         const double before = inlier_sum();
         const std::vector<typename PoseTraits<D>::Storage> values = problem.values();
         const std::vector<double> s_before = s;
         const SolveSummary last_before = last;
-        for (size_t v = 0; v < inliers.vertices.size(); ++v)
-          problem.values()[v] = PoseTraits<D>::group(inliers.vertices[v].pose).storage();
-        solve(opt.solver.max_iterations);
-        if (!(inlier_sum() <= before)) {
+        if (have_start) {
+          for (size_t v = 0; v < inliers.vertices.size(); ++v)
+            problem.values()[v] = PoseTraits<D>::group(inliers.vertices[v].pose).storage();
+          solve(opt.solver.max_iterations);
+        }
+        if (!have_start || !(inlier_sum() <= before)) {
           std::copy(values.begin(), values.end(), problem.values().begin());
           s = s_before;
           last = last_before;
