@@ -12,6 +12,7 @@ import kinema
 import numpy as np
 import pytest
 from kinema import SE2, SE3, SO3, PoseGraph, _cli, pgo
+from support import sphere_measurements
 
 try:
     PROGRAM = _cli.program()
@@ -36,22 +37,6 @@ def square_2d(noise=0.0, seed=3):
 def assert_poses_close(a, b, atol):
     """Poses equal within atol in the tangent of their difference (angles compared modulo 2π)."""
     assert np.abs((b.inv() * a).log()).max() <= atol
-
-
-def sphere_graph(rings=4, per_ring=6, sigma=(0.05, 0.01), seed=11):
-    """A small 3-D graph like `kinema pgo`'s synthetic sphere: odometry and one loop closure per pose."""
-    rng = np.random.default_rng(seed)
-    n = rings * per_ring
-    lat = -np.pi / 2 + np.pi * (np.arange(n) // per_ring + 1) / (rings + 1)
-    lon = 2 * np.pi * (np.arange(n) % per_ring) / per_ring
-    xyz = 5 * np.c_[np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)]
-    truth = SE3.from_components(xyz, SO3.from_rotvec(np.c_[lon * 0, lat, lon]))
-    i = np.r_[np.arange(n - 1), np.arange(n - per_ring)]
-    j = np.r_[np.arange(1, n), np.arange(per_ring, n)]
-    noise = np.c_[sigma[0] * rng.standard_normal((len(i), 3)), sigma[1] * rng.standard_normal((len(i), 3))]
-    z = (truth[i].inv() * truth[j]) * SE3.exp(noise)
-    info = np.diag([1 / sigma[0] ** 2] * 3 + [1 / sigma[1] ** 2] * 3)
-    return truth, i, j, z, info
 
 
 def test_module_docstring_example_runs():
@@ -86,7 +71,7 @@ def test_noise_free_2d_graph_reaches_the_truth_and_keeps_the_anchor():
 @needs_program
 @pytest.mark.parametrize("robust", ["none", "gnc"])
 def test_same_optimum_as_the_program(tmp_path, robust):
-    truth, i, j, z, info = sphere_graph()
+    truth, i, j, z, info = sphere_measurements()
     g = PoseGraph()
     g.add_poses(
         np.arange(len(truth)), truth * SE3.exp(0.02 * np.random.default_rng(5).standard_normal((len(truth), 6)))
@@ -118,7 +103,7 @@ def test_same_optimum_as_the_program(tmp_path, robust):
 @needs_ceres
 @needs_program
 def test_covariances_are_the_programs(tmp_path):
-    truth, i, j, z, info = sphere_graph()
+    truth, i, j, z, info = sphere_measurements()
     g = PoseGraph()
     g.add_poses(np.arange(len(truth)), truth)
     g.add_between(i, j, z, info)
@@ -178,7 +163,7 @@ def test_edges_only_graph_and_ids_not_contiguous():
 
 @needs_ceres
 def test_gnc_rejects_a_false_loop_closure_and_reports_it():
-    truth, i, j, z, info = sphere_graph()
+    truth, i, j, z, info = sphere_measurements()
     g = PoseGraph()
     g.add_poses(np.arange(len(truth)), truth)
     g.add_between(i, j, z, info)
@@ -201,7 +186,7 @@ def test_gnc_rejects_a_false_loop_closure_and_reports_it():
 
 @needs_ceres
 def test_g2o_round_trip(tmp_path):
-    truth, i, j, z, info = sphere_graph()
+    truth, i, j, z, info = sphere_measurements()
     g = PoseGraph()
     g.add_poses(np.arange(len(truth)), truth)
     g.add_between(i, j, z, info)
@@ -281,7 +266,7 @@ def test_bad_options_name_the_problem():
 
 @needs_ceres
 def test_iteration_cap_is_reported():
-    truth, i, j, z, info = sphere_graph()
+    truth, i, j, z, info = sphere_measurements()
     g = PoseGraph()
     g.add_poses(np.arange(len(truth)), SE3.identity(len(truth)))
     g.add_between(i, j, z, info)
@@ -295,7 +280,7 @@ def test_optimize_from_several_threads_gives_the_same_result():
     # optimize() releases the GIL; the runs share nothing, so threads give the single-thread result.
     from concurrent.futures import ThreadPoolExecutor
 
-    truth, i, j, z, info = sphere_graph()
+    truth, i, j, z, info = sphere_measurements()
     g = PoseGraph()
     g.add_poses(np.arange(len(truth)), truth)
     g.add_between(i, j, z, info)

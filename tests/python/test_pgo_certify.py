@@ -11,8 +11,9 @@ import threading
 
 import numpy as np
 import pytest
-from kinema import SE2, SE3, SO3, PoseGraph, _cli, pgo
+from kinema import SE2, SE3, PoseGraph, _cli, pgo
 from kinema.pgo import CertifyResult, StaircaseLevel
+from support import sphere_measurements
 
 try:
     PROGRAM = _cli.program()
@@ -35,21 +36,13 @@ def loop_2d():
     return truth, i, j, truth[i].inv() * truth[j]
 
 
-def sphere_graph(rings=4, per_ring=6, sigma=(0.05, 0.01), seed=11):
-    """A small noisy 3-D sphere: odometry and one loop closure per pose, anisotropic information."""
+def sphere_graph(seed=11):
+    """A small noisy 3-D sphere (support.sphere_measurements) with anisotropic translation
+    information, as a PoseGraph whose initial poses are the truth perturbed."""
     rng = np.random.default_rng(seed)
-    n = rings * per_ring
-    lat = -np.pi / 2 + np.pi * (np.arange(n) // per_ring + 1) / (rings + 1)
-    lon = 2 * np.pi * (np.arange(n) % per_ring) / per_ring
-    xyz = 5 * np.c_[np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)]
-    truth = SE3.from_components(xyz, SO3.from_rotvec(np.c_[lon * 0, lat, lon]))
-    i = np.r_[np.arange(n - 1), np.arange(n - per_ring)]
-    j = np.r_[np.arange(1, n), np.arange(per_ring, n)]
-    noise = np.c_[sigma[0] * rng.standard_normal((len(i), 3)), sigma[1] * rng.standard_normal((len(i), 3))]
-    z = (truth[i].inv() * truth[j]) * SE3.exp(noise)
-    info = np.diag([1 / sigma[0] ** 2, 2 / sigma[0] ** 2, 1 / sigma[0] ** 2] + [1 / sigma[1] ** 2] * 3)
+    truth, i, j, z, info = sphere_measurements(rng=rng, translation_weights=(1, 2, 1))
     g = PoseGraph()
-    g.add_poses(np.arange(n), truth * SE3.exp(0.05 * rng.standard_normal((n, 6))))
+    g.add_poses(np.arange(len(truth)), truth * SE3.exp(0.05 * rng.standard_normal((len(truth), 6))))
     g.add_between(i, j, z, info)
     return truth, g
 
