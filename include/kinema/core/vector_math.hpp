@@ -126,6 +126,12 @@ inline Isa isa() {
   return best;
 }
 
+// An instruction set's name: "avx512", "avx2", or narrowest for the x86-64 baseline (the block
+// loops call it "baseline", the vector math "scalar").
+inline const char* isa_name(Isa i, const char* narrowest) {
+  return i == Isa::avx512 ? "avx512" : i == Isa::avx2 ? "avx2" : narrowest;
+}
+
 // f() in a function compiled for each instruction set (f, a KINEMA_LOOP_BODY lambda, is inlined
 // into it).
 template <class F>
@@ -166,16 +172,10 @@ auto with_widest_target(const F& f) {
 // The instruction set with_widest_target runs: "avx512", "avx2" or "baseline".
 inline const char* block_target() {
 #ifdef KINEMA_HAVE_TARGET_DISPATCH
-  switch (detail::isa()) {
-    case detail::Isa::avx512:
-      return "avx512";
-    case detail::Isa::avx2:
-      return "avx2";
-    default:
-      break;
-  }
-#endif
+  return detail::isa_name(detail::isa(), "baseline");
+#else
   return "baseline";
+#endif
 }
 
 #ifdef KINEMA_HAVE_LIBMVEC
@@ -268,16 +268,10 @@ inline void hypot(const double* x, const double* y, double* out, std::size_t n) 
 // Which implementation the double functions use: "avx512", "avx2" (libmvec) or "scalar".
 inline const char* implementation() {
 #ifdef KINEMA_HAVE_LIBMVEC
-  switch (detail::isa()) {
-    case detail::Isa::avx512:
-      return "avx512";
-    case detail::Isa::avx2:
-      return "avx2";
-    default:
-      break;
-  }
-#endif
+  return detail::isa_name(detail::isa(), "scalar");
+#else
   return "scalar";
+#endif
 }
 
 }  // namespace kinema::vector_math
