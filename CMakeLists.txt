@@ -49,11 +49,19 @@ target_compile_options(kinema_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<CXX_COMPILER_ID:Clang>:-Wno-gnu-zero-variadic-macro-arguments>
   $<$<BOOL:${KINEMA_WARNINGS_AS_ERRORS}>:-Werror>)
 
-# kinema_use_cholmod(target): the certified pose-graph solver's sparse Cholesky factorisations
-# through CHOLMOD (SuiteSparse, which Ceres uses too) when it is installed (pgo/certify.hpp).
+# The certified pose-graph solver (pgo/certify.hpp, docs/certified-pose-graph.md): its certificate's
+# eigensolver is Spectra (libspectra-dev, header-only), its sparse Cholesky factorisations CHOLMOD
+# (SuiteSparse, which Ceres uses too) where it is installed. Where KINEMA_SPECTRA_INCLUDE_DIR is
+# found, kinema_use_certify(target) gives a target both (KINEMA_HAVE_SPECTRA, KINEMA_HAVE_CHOLMOD).
+find_path(KINEMA_SPECTRA_INCLUDE_DIR Spectra/SymEigsShiftSolver.h)
 find_path(KINEMA_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
 find_library(KINEMA_CHOLMOD_LIBRARY cholmod)
-function(kinema_use_cholmod target)
+function(kinema_use_certify target)
+  if(NOT KINEMA_SPECTRA_INCLUDE_DIR)
+    message(FATAL_ERROR "kinema_use_certify(${target}): Spectra not found (install libspectra-dev)")
+  endif()
+  target_include_directories(${target} PRIVATE ${KINEMA_SPECTRA_INCLUDE_DIR})
+  target_compile_definitions(${target} PRIVATE KINEMA_HAVE_SPECTRA=1)
   if(KINEMA_CHOLMOD_INCLUDE_DIR AND KINEMA_CHOLMOD_LIBRARY)
     target_include_directories(${target} PRIVATE ${KINEMA_CHOLMOD_INCLUDE_DIR})
     target_link_libraries(${target} PRIVATE ${KINEMA_CHOLMOD_LIBRARY})

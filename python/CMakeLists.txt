@@ -67,11 +67,8 @@ function(kinema_add_pgo_module)
   target_compile_options(_kinema_pgo PRIVATE -Wall -Wextra $<$<BOOL:${KINEMA_WARNINGS_AS_ERRORS}>:-Werror>)
   # PoseGraph.certify() and optimize(init="certified") (docs/certified-pose-graph.md): the
   # certificate's eigensolver is Spectra (libspectra-dev), its factorisations CHOLMOD where found.
-  find_path(KINEMA_SPECTRA_INCLUDE_DIR Spectra/SymEigsShiftSolver.h)
   if(KINEMA_SPECTRA_INCLUDE_DIR)
-    target_include_directories(_kinema_pgo PRIVATE ${KINEMA_SPECTRA_INCLUDE_DIR})
-    target_compile_definitions(_kinema_pgo PRIVATE KINEMA_HAVE_SPECTRA=1)
-    kinema_use_cholmod(_kinema_pgo)
+    kinema_use_certify(_kinema_pgo)
   else()
     message(WARNING "kinema.PoseGraph.certify not built: needs Spectra (libspectra-dev)")
   endif()

@@ -32,11 +32,8 @@ target_compile_definitions(kinema_cli PRIVATE
   KINEMA_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_pgo.py"
   KINEMA_EVAL_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_eval.py")
 # `kinema pgo --certify` (docs/certified-pose-graph.md): the certificate's eigensolver is Spectra.
-find_path(KINEMA_SPECTRA_INCLUDE_DIR Spectra/SymEigsShiftSolver.h)
 if(KINEMA_SPECTRA_INCLUDE_DIR)
-  target_include_directories(kinema_cli PRIVATE ${KINEMA_SPECTRA_INCLUDE_DIR})
-  target_compile_definitions(kinema_cli PRIVATE KINEMA_HAVE_SPECTRA=1)
-  kinema_use_cholmod(kinema_cli)
+  kinema_use_certify(kinema_cli)
 else()
   message(WARNING "kinema pgo --certify not built: needs Spectra (libspectra-dev)")
 endif()
