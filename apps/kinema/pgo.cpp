@@ -144,8 +144,9 @@ template <int D>
 int run(PgoArgs& a, kinema::io::PoseGraph<D> g, const std::string& name, Clock::time_point t_start) {
   namespace pgo = kinema::pgo;
   pgo::PoseGraphOptions opt;
-  const bool certified_start = a.certify.certify || a.init == "certified";
-  opt.init = pgo::parse_init_kind(certified_start ? "chordal" : a.init);
+  const pgo::InitChoice start = pgo::parse_init_choice(a.init);
+  const bool certified_start = a.certify.certify || start.certified;
+  opt.init = certified_start ? pgo::InitKind::kChordal : start.kind;
   opt.robust = pgo::parse_robust_kind(a.robust);
   opt.robust_threshold = a.robust_threshold;
   opt.inlier_probability = a.inlier_probability;

@@ -209,10 +209,10 @@ nb::tuple optimize(io::PoseGraph<D> g, const Ints& prior_ids, const Doubles& pri
   pgo::PoseGraphOptions opt;
   // "certified": the certified optimum of the chordal cost as the start (as `kinema pgo --init
   // certified`), then the ordinary solve from it.
-  const bool certified_start = a.init == "certified";
-  opt.init = pgo::parse_init_kind(certified_start ? "chordal" : a.init);
+  const pgo::InitChoice start = pgo::parse_init_choice(a.init);
+  opt.init = start.kind;
 #ifndef KINEMA_HAVE_SPECTRA
-  if (certified_start)
+  if (start.certified)
     throw std::invalid_argument("init=\"certified\": kinema was built without Spectra (libspectra-dev)");
 #endif
   opt.robust = pgo::parse_robust_kind(a.robust);
@@ -231,7 +231,7 @@ nb::tuple optimize(io::PoseGraph<D> g, const Ints& prior_ids, const Doubles& pri
     nb::gil_scoped_release release;
 #ifdef KINEMA_HAVE_SPECTRA
     std::optional<pgo::CertifySummary> cert;
-    if (certified_start) {
+    if (start.certified) {
       pgo::CertifyOptions co;
       co.threads = a.threads;
       cert = pgo::certify_pose_graph(g, co);

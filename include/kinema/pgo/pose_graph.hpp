@@ -72,10 +72,19 @@ enum class InitKind { kChordal, kOdometry };
 enum class KnownInliers { kOdometry, kNone };
 
 inline const char* init_kind_name(InitKind k) { return k == InitKind::kChordal ? "chordal" : "odometry"; }
-inline InitKind parse_init_kind(const std::string& name) {
-  if (name == "chordal") return InitKind::kChordal;
-  if (name == "odometry") return InitKind::kOdometry;
-  throw std::invalid_argument("unknown initialisation '" + name + "' (expected chordal or odometry)");
+// The start a front end (`kinema pgo --init`, Python's PoseGraph.optimize(init=...)) names: one of
+// InitKind, or "certified", the certified optimum of the chordal cost (pgo/certify.hpp,
+// docs/certified-pose-graph.md), which the front end computes from the chordal start and hands to
+// the ordinary solve.
+struct InitChoice {
+  InitKind kind = InitKind::kChordal;
+  bool certified = false;
+};
+inline InitChoice parse_init_choice(const std::string& name) {
+  if (name == "chordal") return {InitKind::kChordal, false};
+  if (name == "odometry") return {InitKind::kOdometry, false};
+  if (name == "certified") return {InitKind::kChordal, true};
+  throw std::invalid_argument("unknown initialisation '" + name + "' (expected chordal, odometry or certified)");
 }
 inline const char* known_inliers_name(KnownInliers k) { return k == KnownInliers::kOdometry ? "odometry" : "none"; }
 inline KnownInliers parse_known_inliers(const std::string& name) {
