@@ -470,12 +470,15 @@ typename G::MatrixType projected_matrix(const typename G::MatrixType& Mx, typena
   }
   // A group with a scale (Sim(n)) has the block s R: the scale s = ‖block‖_F/√D is divided out
   // before the test and multiplied back after the projection.
-  constexpr bool scaled = Traits::storage_layout.positive.size > 0;
-  const Eigen::Matrix<S, D, D> scaled_block = Mx.template topLeftCorner<D, D>();
-  using std::sqrt;
-  const S scale = scaled ? S(scaled_block.norm() / sqrt(S(D))) : S(1);
-  if (!(scale > S(0))) detail::fail("the top-left block of the matrix is zero");
-  const Eigen::Matrix<S, D, D> block = scaled_block / scale;
+  // (Only then: D² divisions by a scale of 1 took a quarter of the time of SO(3)'s from_matrix.)
+  Eigen::Matrix<S, D, D> block = Mx.template topLeftCorner<D, D>();
+  S scale(1);
+  if constexpr (Traits::storage_layout.positive.size > 0) {
+    using std::sqrt;
+    scale = block.norm() / sqrt(S(D));
+    if (!(scale > S(0))) detail::fail("the top-left block of the matrix is zero");
+    block /= scale;
+  }
   const S det = block.determinant();
   if (!(det > S(0)))
     detail::fail("Non-positive determinant (left-handed or null coordinate frame) in rotation matrix: ", det);
