@@ -267,10 +267,11 @@ if(TARGET kinema_cli)
 endif()
 
 # Uncertainty propagation (geometry/uncertainty.hpp) over every group: against Monte Carlo
-# (test_uncertainty.cpp) and its exact properties (test_uncertainty_properties.cpp). The Monte Carlo
+# (test_uncertainty.cpp) and its exact properties (test_uncertainty_properties.cpp and
+# test_uncertainty_compounding.cpp, one typed suite in two halves that compile in parallel). The Monte Carlo
 # file is compiled at -O2 in the optimised builds, where GCC inlines Eigen's small fixed-size
 # products (-O1 does not): it spends its time in loops of 10⁵ draws.
-kinema_add_test(test_uncertainty test_uncertainty.cpp test_uncertainty_properties.cpp)
+kinema_add_test(test_uncertainty test_uncertainty.cpp test_uncertainty_properties.cpp test_uncertainty_compounding.cpp)
 set_source_files_properties(test_uncertainty.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release,RelWithDebInfo>:-O2>")
 if(Ceres_FOUND)  # the Jet instantiation
   target_link_libraries(test_uncertainty PRIVATE Ceres::ceres)

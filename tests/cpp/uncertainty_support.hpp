@@ -1,6 +1,6 @@
-// Shared helpers of the uncertainty tests (test_uncertainty.cpp, test_uncertainty_properties.cpp):
-// random covariances and elements, the perturbation of an element on either side, and relative
-// differences of matrices.
+// Shared helpers of the uncertainty tests (test_uncertainty.cpp, test_uncertainty_properties.cpp,
+// test_uncertainty_compounding.cpp): random covariances and elements, the perturbation of an
+// element on either side, relative differences of matrices, and the fixture of the exact properties.
 #pragma once
 
 #include <kinema/geometry/uncertainty.hpp>
@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "group_samples.hpp"
 #include "test_support.hpp"
@@ -60,6 +61,31 @@ double relative_difference(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBas
   const auto ad = a.template cast<double>().eval();
   const auto bd = b.template cast<double>().eval();
   return (ad - bd).norm() / std::max(bd.norm(), 1e-300);
+}
+
+// ---- the exact properties (test_uncertainty_properties.cpp, test_uncertainty_compounding.cpp) -----
+
+// The typed suite of the exact properties, over every group of group_list.hpp in double and float;
+// its tests are in two files, so that the two halves compile in parallel.
+template <class G>
+class UncertaintyProperties : public ::testing::Test {};
+
+template <class G>
+using CovOf = TangentCovariance<G>;
+
+template <class G>
+CovOf<G> random_cov_of(double sigma, std::mt19937_64& rng) {
+  return random_covariance<G::DoF>(sigma, rng).template cast<typename G::Scalar>();
+}
+
+// The elements the exact properties run at: the special elements of group_samples.hpp with
+// translations up to 1 (where Ad's conditioning stays moderate) and random ones.
+template <class G>
+std::vector<G> property_elements(std::uint64_t salt) {
+  std::vector<G> out;
+  for (const G& X : special_and_random_elements<G>(sample_count(200), salt))
+    if (translation_scale(X) <= 1.0 + 1e-9) out.push_back(X);
+  return out;
 }
 
 }  // namespace kinema::test
