@@ -4,15 +4,11 @@
 // ceres::Jet where Ceres is installed.
 #include <kinema/geometry/uncertainty.hpp>
 
-#include <Eigen/Eigenvalues>
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "group_list.hpp"
-#include "group_samples.hpp"
-#include "test_support.hpp"
 #include "uncertainty_support.hpp"
 
 #ifdef KINEMA_HAVE_CERES

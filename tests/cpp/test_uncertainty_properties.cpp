@@ -6,14 +6,9 @@
 #include <kinema/geometry/uncertainty.hpp>
 
 #include <Eigen/Eigenvalues>
-#include <limits>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
 #include "group_list.hpp"
-#include "group_samples.hpp"
-#include "test_support.hpp"
 #include "uncertainty_support.hpp"
 
 using namespace kinema;
