@@ -192,8 +192,8 @@ int run(PgoArgs& a, kinema::io::PoseGraph<D> g, const std::string& name, Clock::
     if (opt.robust == pgo::RobustKind::kGnc)
       std::printf(
           "  GNC steps               %d (final mu %.4g), TLS descent %d rounds (%d edges changed), deletion test %d "
-          "left out, chordal restart %s, %d solves\n",
-          s.gnc_iterations, s.gnc_final_mu, s.polish_rounds, s.polish_changes, s.deletions,
+          "left out, insertion test %d put back, chordal restart %s, %d solves\n",
+          s.gnc_iterations, s.gnc_final_mu, s.polish_rounds, s.polish_changes, s.deletions, s.insertions,
           s.chordal_restart ? "kept" : "not kept", s.solves);
     std::printf("  outliers                %zu of %d edges%s%s\n", s.outliers.size(), s.edges,
                 s.outliers.empty() ? "" : ": ", outlier_list(g, s.outliers, 20).c_str());
@@ -225,8 +225,9 @@ int run(PgoArgs& a, kinema::io::PoseGraph<D> g, const std::string& name, Clock::
        << pgo::robust_kind_name(opt.robust) << "\", \"threshold_squared\": " << s.threshold_squared
        << ", \"robust_cost\": " << s.robust_cost << ", \"inlier_cost\": " << s.inlier_cost
        << ", \"solves\": " << s.solves << ", \"gnc_iterations\": " << s.gnc_iterations
-       << ", \"polish_rounds\": " << s.polish_rounds << ", \"polish_changes\": " << s.polish_changes
-       << ", \"deletions\": " << s.deletions << ", \"chordal_restart\": " << (s.chordal_restart ? "true" : "false")
+       << ", \"gnc_final_mu\": " << s.gnc_final_mu << ", \"polish_rounds\": " << s.polish_rounds
+       << ", \"polish_changes\": " << s.polish_changes << ", \"deletions\": " << s.deletions
+       << ", \"insertions\": " << s.insertions << ", \"chordal_restart\": " << (s.chordal_restart ? "true" : "false")
        << ", \"known_inliers\": " << s.known_inliers << ", \"outliers\": [";
     for (size_t n = 0; n < s.outliers.size(); ++n) {
       const auto& e = g.edges[s.outliers[n]];

@@ -56,7 +56,12 @@ class PoseGraphSummary:
     Costs are ½ Σ rᵀΩr over the edges (``robust_cost``: the cost minimised, ½ Σ ρ(s);
     ``inlier_cost``: over the edges not reported as outliers). ``outliers`` are indices into the
     edges in the order they were added. ``converged`` is false when an iteration cap was reached
-    (``iteration_cap_reached``; ``kinema pgo`` exits with status 3 then).
+    (``iteration_cap_reached``; ``kinema pgo`` exits with status 3 then). The GNC fields (zero or
+    false for the other robust kinds) count its steps as ``docs/pose-graph.md`` numbers them:
+    ``gnc_iterations`` weighted steps ending at ``gnc_final_mu``, ``polish_rounds`` rounds of the
+    TLS descent that moved ``polish_changes`` edges, ``deletions`` inliers left out by the
+    deletion test, ``insertions`` outliers put back by the insertion test, and
+    ``chordal_restart``: the inliers' solve from their own chordal start was kept.
     """
 
     init: str
@@ -69,6 +74,12 @@ class PoseGraphSummary:
     successful_steps: int
     solves: int
     gnc_iterations: int
+    gnc_final_mu: float
+    polish_rounds: int
+    polish_changes: int
+    deletions: int
+    insertions: int
+    chordal_restart: bool
     known_inliers: int
     converged: bool
     iteration_cap_reached: bool
@@ -549,6 +560,12 @@ class PoseGraph:
             successful_steps=int(s["successful_steps"]),
             solves=int(s["solves"]),
             gnc_iterations=int(s["gnc_iterations"]),
+            gnc_final_mu=float(s["gnc_final_mu"]),
+            polish_rounds=int(s["polish_rounds"]),
+            polish_changes=int(s["polish_changes"]),
+            deletions=int(s["deletions"]),
+            insertions=int(s["insertions"]),
+            chordal_restart=bool(s["chordal_restart"]),
             known_inliers=int(s["known_inliers"]),
             converged=bool(s["converged"]),
             iteration_cap_reached=bool(s["iteration_cap_reached"]),

@@ -266,6 +266,12 @@ nb::tuple optimize(io::PoseGraph<D> g, const Ints& prior_ids, const Doubles& pri
   summary["successful_steps"] = s.successful_steps;
   summary["solves"] = s.solves;
   summary["gnc_iterations"] = s.gnc_iterations;
+  summary["gnc_final_mu"] = s.gnc_final_mu;
+  summary["polish_rounds"] = s.polish_rounds;
+  summary["polish_changes"] = s.polish_changes;
+  summary["deletions"] = s.deletions;
+  summary["insertions"] = s.insertions;
+  summary["chordal_restart"] = s.chordal_restart;
   summary["known_inliers"] = s.known_inliers;
   summary["converged"] = s.converged;
   summary["iteration_cap_reached"] = s.iteration_cap_reached;

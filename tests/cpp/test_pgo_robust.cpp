@@ -223,32 +223,41 @@ TEST(Gnc, InjectedFalseLoopClosuresAreFoundAndTheOutlierFreeOptimumRecovered) {
   EXPECT_GT(max_pose_difference(clean, plain).first, 1.0);
 }
 
-TEST(Gnc, DeletionResidualsPredictTheCostDropOfLeavingAnEdgeOut) {
-  // d_k = e_kᵀ(I − J_k Σ J_kᵀ)⁻¹e_k is twice the drop of the least-squares cost when edge k is
-  // left out and the rest solved again, to first order; on this graph (noise 0.05 on radius 10)
-  // the problem is nearly linear about its optimum, so the re-solve agrees closely.
+TEST(Gnc, LeaveOneOutResidualsPredictTheCostChangeOfLeavingOutOrPuttingBackAnEdge) {
+  // d_k = e_kᵀ(I − J_k Σ J_kᵀ)⁻¹e_k (an inlier) is twice the drop of the least-squares cost when
+  // edge k is left out and the rest solved again, and a_k = e_kᵀ(I + J_k Σ J_kᵀ)⁻¹e_k (an
+  // outlier, at the optimum without it) twice the rise when it is put back, to first order; on
+  // this graph (noise 0.05 on radius 10) the problem is nearly linear about its optimum, so the
+  // re-solves agree closely.
   auto g = pgo::make_sphere_graph(small_sphere()).graph;
   pgo::optimize_pose_graph(g, tight());
   const int m = static_cast<int>(g.edges.size());
-  std::vector<pgo::pose_graph_detail::WeightedLoss> weights(m);
   std::vector<char> candidate(m, 0);
-  std::vector<::ceres::LossFunction*> losses(m, nullptr);
-  for (int k = 0; k < m; ++k) {
-    candidate[k] = pgo::is_odometry_edge(g.edges[k]) ? 0 : 1;
-    if (candidate[k]) losses[k] = &weights[k];
-  }
-  pgo::PoseGraphProblem<3> problem(g, losses);
-  const std::vector<double> d = pgo::pose_graph_detail::deletion_residuals(problem, weights, candidate);
+  for (int k = 0; k < m; ++k) candidate[k] = pgo::is_odometry_edge(g.edges[k]) ? 0 : 1;
+  // The problem of graph h with every candidate's weight 1 but edge `out`'s 0 (none: −1).
+  std::vector<pgo::pose_graph_detail::WeightedLoss> weights(m);
+  auto residuals_at = [&](const io::PoseGraph<3>& h, int out) {
+    std::vector<::ceres::LossFunction*> losses(m, nullptr);
+    for (int k = 0; k < m; ++k) {
+      weights[k].weight = k == out ? 0.0 : 1.0;
+      if (candidate[k]) losses[k] = &weights[k];
+    }
+    pgo::PoseGraphProblem<3> problem(h, losses);
+    return std::make_pair(pgo::pose_graph_detail::leave_one_out_residuals(problem, weights, candidate),
+                          problem.squared_residual(std::max(out, 0)));
+  };
+  const std::vector<double> d = residuals_at(g, -1).first;
   ASSERT_EQ(static_cast<int>(d.size()), m);
   const double cost = pgo::graph_cost(g);
+  const pgo::PoseGraphProblem<3> at_optimum(g);
   int checked = 0;
   for (int k = 0; k < m; ++k) {
     if (!candidate[k]) {
       EXPECT_EQ(d[k], 0.0) << k;  // not a candidate: no value
       continue;
     }
-    EXPECT_GE(d[k], problem.squared_residual(k) * (1 - 1e-12)) << k;  // (I − P)⁻¹ ≥ I
-    if (k % 7 != 0) continue;                                         // a sample re-solved
+    EXPECT_GE(d[k], at_optimum.squared_residual(k) * (1 - 1e-12)) << k;  // (I − P)⁻¹ ≥ I
+    if (k % 7 != 0) continue;                                            // a sample re-solved
     auto without = pgo::without_edges(g, {k});
     pgo::optimize_pose_graph(without, [] {
       auto o = tight();
@@ -257,16 +266,16 @@ TEST(Gnc, DeletionResidualsPredictTheCostDropOfLeavingAnEdgeOut) {
     }());
     const double drop = 2 * (cost - pgo::graph_cost(without));
     EXPECT_NEAR(d[k], drop, 1e-2 * drop + 1e-9) << k;
+    // Edge k an outlier, at the optimum of the graph without it: a_k predicts the same change.
+    auto g_without_values = g;
+    g_without_values.vertices = without.vertices;
+    const auto [a, s_k] = residuals_at(g_without_values, k);
+    ASSERT_EQ(static_cast<int>(a.size()), m);
+    EXPECT_NEAR(a[k], drop, 1e-2 * drop + 1e-9) << k;
+    EXPECT_LE(a[k], s_k * (1 + 1e-12)) << k;  // (I + P)⁻¹ ≤ I
     ++checked;
   }
   EXPECT_GT(checked, 5);
-  // An edge of weight 0 (an outlier) gets no value.
-  const int last = static_cast<int>(std::find(candidate.rbegin(), candidate.rend(), 1) - candidate.rbegin());
-  const int k_out = m - 1 - last;
-  ASSERT_GT(d[k_out], 0.0);
-  weights[k_out].weight = 0.0;
-  const std::vector<double> d0 = pgo::pose_graph_detail::deletion_residuals(problem, weights, candidate);
-  EXPECT_EQ(d0[k_out], 0.0);
 }
 
 TEST(Gnc, AllEdgesCandidatesWhenNoneAreKnownInliers) {

@@ -91,7 +91,25 @@ def test_same_optimum_as_the_program(tmp_path, robust):
     r = PoseGraph.read_g2o(path).optimize(robust=robust)
     # The same C++ code from the same file: the same numbers (the program's output file has 17 digits).
     assert r.summary.final_cost == pytest.approx(s["final_cost"], rel=1e-12)
-    assert r.summary.iterations == s["iterations"]
+    # Every field the two summaries share (all but the times) is the program's.
+    for name in ("initial_cost", "robust_cost", "inlier_cost", "threshold_squared", "gnc_final_mu"):
+        assert getattr(r.summary, name) == pytest.approx(s[name], rel=1e-12), name
+    for name in (
+        "init",
+        "iterations",
+        "solves",
+        "gnc_iterations",
+        "polish_rounds",
+        "polish_changes",
+        "deletions",
+        "insertions",
+        "chordal_restart",
+        "known_inliers",
+        "converged",
+        "iteration_cap_reached",
+    ):
+        assert getattr(r.summary, name) == s[name], name
+    assert r.summary.outliers.tolist() == [o["edge"] for o in s["outliers"]]
     program_poses = program.poses
     assert isinstance(program_poses, SE3)
     np.testing.assert_allclose(r.poses.parameters(), program_poses.parameters(), rtol=0, atol=1e-12)
@@ -171,6 +189,8 @@ def test_gnc_rejects_a_false_loop_closure_and_reports_it():
     r = g.optimize(robust="gnc", covariance=True)
     np.testing.assert_array_equal(r.summary.outliers, [len(i)])
     assert r.summary.robust_cost < r.summary.final_cost
+    assert r.summary.gnc_iterations > 0 and r.summary.gnc_final_mu > 0 and r.summary.deletions == 0
+    assert r.summary.insertions == 0
     clean = PoseGraph()
     clean.add_poses(np.arange(len(truth)), truth)
     clean.add_between(i, j, z, info)

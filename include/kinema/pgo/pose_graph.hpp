@@ -36,11 +36,18 @@
 //      more or less would be cheaper; on M3500 with 10 % false loop closures it had rejected a
 //      true one). The outliers reported are the edges left out of the last solve.
 //   6. kinema's addition: deletion test. An inlier that bent the map to fit it has a small s but
-//      a large deletion residual d_k (pose_graph_detail::deletion_residuals: twice the drop of the
+//      a large deletion residual d_k (pose_graph_detail::leave_one_out_residuals: twice the drop of the
 //      least-squares cost when it is left out, to first order); the inlier with the largest d_k,
 //      when d_k > c², leaves, and stays out (followed by the TLS descent again) only if the TLS
 //      cost went down; at most deletion_rounds edges.
-//   7. kinema's addition: chordal restart. The inliers solved from their own chordal relaxation,
+//   7. kinema's addition: insertion test, the mirror of 6. for the outliers. A true edge that GNC
+//      rejected while the map was bent, and that the map, settled without it, no longer fits
+//      (s > c²), can still have a small insertion residual a_k (leave_one_out_residuals: twice
+//      the rise of the least-squares cost when it joins, to first order); the outlier with the
+//      smallest a_k, when a_k < c² · min(1, σ̂²) (σ̂²: the variance factor of the inliers; the
+//      test is on the edge's studentised residual), rejoins, and stays (followed by the TLS
+//      descent) only if the TLS cost went down; at most insertion_rounds edges.
+//   8. kinema's addition: chordal restart. The inliers solved from their own chordal relaxation,
 //      kept when their least-squares cost is not higher (Levenberg-Marquardt from a map that was
 //      bent stops early on the flat tail of the minimum).
 // Edges that cannot be outliers (KnownInliers): by default the odometry edges (consecutive ids),
@@ -110,7 +117,9 @@ struct GncOptions {
   int polish_rounds = 10;
   // After the TLS descent: inliers left out by the deletion test at most (6. above; 0: no test).
   int deletion_rounds = 20;
-  // Last: the inliers solved again from their chordal relaxation (7. above), kept when lower.
+  // Then: outliers put back by the insertion test at most (7. above; 0: no test).
+  int insertion_rounds = 20;
+  // Last: the inliers solved again from their chordal relaxation (8. above), kept when lower.
   bool chordal_restart = true;
   // Levenberg-Marquardt iterations at most of that first least-squares solve when it only tests
   // for outliers (least_squares_first false): without outliers it converges in a few (2 to 5 on
@@ -149,7 +158,8 @@ struct PoseGraphSummary : SolveSummary {
   int polish_rounds = 0;             // TLS descent rounds that changed an edge (5. above)
   int polish_changes = 0;            // edges that changed side in them
   int deletions = 0;                 // inliers left out by the deletion test (6. above)
-  bool chordal_restart = false;      // the inliers' solve from their chordal relaxation was kept (7. above)
+  int insertions = 0;                // outliers put back by the insertion test (7. above)
+  bool chordal_restart = false;      // the inliers' solve from their chordal relaxation was kept (8. above)
   int known_inliers = 0;             // edges that could not be outliers
   std::vector<int> outliers;         // indices into g.edges, ascending
   std::vector<double> edge_weights;  // gnc: the weights of the last GNC step; huber/cauchy: ρ'(s); none: 1
@@ -175,45 +185,53 @@ inline void accumulate(SolveSummary& total, const SolveSummary& s) {
   total.solve_cpu_seconds += s.solve_cpu_seconds;
 }
 
-// The deletion residual of every candidate edge with weight 1 (0 for the others), at the current
-// values of the problem: with J the Jacobian of the whitened residuals of the edges of weight 1,
-// Σ = (JᵀJ)⁻¹, and e_k, J_k the rows of edge k,
-//     d_k = e_kᵀ (I − J_k Σ J_kᵀ)⁻¹ e_k,
-// twice the drop of the least-squares cost when edge k is left out and the rest solved again, to
-// first order (for linear least squares it is exact: the leave-one-out identity of regression
-// diagnostics, Cook & Weisberg, "Residuals and Influence in Regression", 1982, section 2.2). The
-// blocks of Σ it needs (J_k touches the two poses of the edge) lie on the pattern of the factor
-// of JᵀJ (detail/sparse_inverse.hpp). An edge whose removal would leave a pose undetermined
-// (I − J_k Σ J_kᵀ singular) gets 0; a singular JᵀJ gives none at all (an empty vector).
+// The leave-one-out residuals of the candidate edges, at the current values of the problem: with
+// J the Jacobian of the whitened residuals of the edges of weight 1 (the inliers, and the edges
+// that cannot be outliers), Σ = (JᵀJ)⁻¹, and e_k, J_k the whitened residual of edge k and its
+// rows,
+//   weight 1 (an inlier):   the deletion residual  d_k = e_kᵀ (I − J_k Σ J_kᵀ)⁻¹ e_k,
+//   weight 0 (an outlier):  the insertion residual a_k = e_kᵀ (I + J_k Σ J_kᵀ)⁻¹ e_k,
+// twice the drop (d_k) or the rise (a_k) of the least-squares cost when edge k is left out or
+// joins and the rest is solved again, to first order (exact for linear least squares: the
+// leave-one-out identities of regression diagnostics, Cook & Weisberg, "Residuals and Influence in
+// Regression", 1982, section 2.2; a_k is the squared prediction residual of edge k from the
+// others). The blocks of Σ they need (J_k touches the two poses of the edge) lie on the pattern of
+// the factor of JᵀJ, whose structure holds the rows of the outliers too (detail/sparse_inverse.hpp).
+// An inlier whose removal would leave a pose undetermined (I − J_k Σ J_kᵀ singular) gets 0, as do
+// the edges that are not candidates; a singular JᵀJ gives none at all (an empty vector).
 template <int D>
-std::vector<double> deletion_residuals(PoseGraphProblem<D>& problem, const std::vector<WeightedLoss>& weights,
-                                       const std::vector<char>& candidate) {
+std::vector<double> leave_one_out_residuals(PoseGraphProblem<D>& problem, const std::vector<WeightedLoss>& weights,
+                                            const std::vector<char>& candidate) {
   constexpr int kDoF = PoseTraits<D>::kDoF;
   using Mat = Eigen::Matrix<double, kDoF, kDoF>;
   const int m = static_cast<int>(candidate.size());
-  std::vector<char> is_anchor(problem.values().size(), 0);
-  for (int a = 0; a < static_cast<int>(problem.values().size()); ++a)
-    is_anchor[a] = problem.problem().IsParameterBlockConstant(problem.values()[a].data()) ? 1 : 0;
   std::vector<double*> free_blocks;
-  for (size_t v = 0; v < problem.values().size(); ++v)
-    if (!is_anchor[v]) free_blocks.push_back(problem.values()[v].data());
+  for (auto& v : problem.values())
+    if (!problem.problem().IsParameterBlockConstant(v.data())) free_blocks.push_back(v.data());
   ::ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = free_blocks;
-  eo.apply_loss_function = true;  // the edges of weight 0 give rows of zeros: J is the inliers'
+  eo.apply_loss_function = false;  // every edge's own rows; JᵀJ weights them below
   ::ceres::CRSMatrix crs;
   std::vector<double> r;
   double cost = 0;
   if (!problem.problem().Evaluate(eo, &cost, &r, nullptr, &crs)) return {};
+  // J: the rows of edge k times √w_k (w = 0 keeps them in the structure, as zeros).
+  std::vector<double> weighted = crs.values;
+  for (int k = 0; k < m; ++k) {
+    const double w = candidate[k] ? weights[k].weight : 1.0;
+    if (w == 1.0) continue;
+    for (int p = crs.rows[kDoF * k]; p < crs.rows[kDoF * (k + 1)]; ++p) weighted[p] *= std::sqrt(w);
+  }
   const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> J(
-      crs.num_rows, crs.num_cols, static_cast<Eigen::Index>(crs.values.size()), crs.rows.data(), crs.cols.data(),
-      crs.values.data());
+      crs.num_rows, crs.num_cols, static_cast<Eigen::Index>(weighted.size()), crs.rows.data(), crs.cols.data(),
+      weighted.data());
   const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(J.transpose()) * J;
   std::vector<double> out(m, 0.0);
   try {
     const covariance_detail::SparseInverse inv(H, 1e-14);
     std::vector<int> cols;
     for (int k = 0; k < m; ++k) {
-      if (!candidate[k] || weights[k].weight != 1.0) continue;
+      if (!candidate[k] || (weights[k].weight != 1.0 && weights[k].weight != 0.0)) continue;
       cols.clear();
       for (int row = kDoF * k; row < kDoF * (k + 1); ++row)
         for (int p = crs.rows[row]; p < crs.rows[row + 1]; ++p) cols.push_back(crs.cols[p]);
@@ -226,7 +244,9 @@ std::vector<double> deletion_residuals(PoseGraphProblem<D>& problem, const std::
           Jk(row, std::lower_bound(cols.begin(), cols.end(), crs.cols[p]) - cols.begin()) = crs.values[p];
       for (int a = 0; a < nc; ++a)
         for (int b = 0; b <= a; ++b) S(a, b) = S(b, a) = inv.inverse(cols[a], cols[b]);
-      const Mat M = Mat::Identity() - Jk * S * Jk.transpose();
+      const Mat P = Jk * S * Jk.transpose();
+      const bool inlier = weights[k].weight == 1.0;
+      const Mat M = inlier ? Mat(Mat::Identity() - P) : Mat(Mat::Identity() + P);
       const Eigen::SelfAdjointEigenSolver<Mat> eig(0.5 * (M + M.transpose()));
       if (!(eig.eigenvalues().minCoeff() > 1e-9)) continue;
       const Eigen::Matrix<double, kDoF, 1> e = Eigen::Map<const Eigen::Matrix<double, kDoF, 1>>(r.data() + kDoF * k);
@@ -490,25 +510,69 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         for (int k = 0; k < m; ++k) sum += candidate[k] ? std::min(s[k], c2) : s[k];
         return 0.5 * sum;
       };
-      for (int round = 0; round < opt.gnc.deletion_rounds; ++round) {
-        const std::vector<double> deletion = pose_graph_detail::deletion_residuals(problem, weights, candidate);
-        const auto worst = std::max_element(deletion.begin(), deletion.end());
-        if (worst == deletion.end() || !(*worst > c2)) break;
-        const int k = static_cast<int>(worst - deletion.begin());
+      // One change of side of edge k (weight 0 or 1), kept only if the re-solved graph has a lower
+      // TLS cost; otherwise everything is put back as it was. Returns whether it was kept.
+      auto try_change = [&](int k, double weight) {
         const double before = tls_cost();
         const std::vector<typename PoseTraits<D>::Storage> values = problem.values();
         const std::vector<double> s_before = s;
         const SolveSummary last_before = last;
-        weights[k].weight = 0.0;
+        const double old_weight = weights[k].weight;
+        weights[k].weight = weight;
         solve(opt.solver.max_iterations);
-        if (!(tls_cost() < before)) {  // not lower: back to where the test started, and stop
-          weights[k].weight = 1.0;
-          std::copy(values.begin(), values.end(), problem.values().begin());
-          s = s_before;
-          last = last_before;
-          break;
-        }
+        if (tls_cost() < before) return true;
+        weights[k].weight = old_weight;
+        std::copy(values.begin(), values.end(), problem.values().begin());
+        s = s_before;
+        last = last_before;
+        return false;
+      };
+      for (int round = 0; round < opt.gnc.deletion_rounds; ++round) {
+        const std::vector<double> residual = pose_graph_detail::leave_one_out_residuals(problem, weights, candidate);
+        int k = -1;
+        for (int e = 0; e < static_cast<int>(residual.size()); ++e)
+          if (weights[e].weight == 1.0 && residual[e] > c2 && (k < 0 || residual[e] > residual[k])) k = e;
+        if (k < 0 || !try_change(k, 0.0)) break;  // not lower: back to where the test started, and stop
         ++out.deletions;
+        tls_descent();
+      }
+      // Insertion test: an outlier rejoins when its insertion residual a_k (twice the rise of the
+      // least-squares cost, to first order) is below c² (joining then lowers the TLS cost) and
+      // below c² σ̂², σ̂² the variance factor of the inliers (Σ s over the inliers divided by the
+      // redundancy, their residual rows less the free coordinates): a_k / σ̂² is the edge's
+      // studentised prediction residual (Cook & Weisberg 1982; Pope, "The statistics of residuals
+      // and the detection of outliers", NOAA Technical Report NOS 65 NGS 1, 1976), which tests the
+      // edge against the noise the inliers show rather than against their information matrices.
+      // Where those are conservative (the public graphs: σ̂² of 0.02-0.03), TLS at c² alone
+      // would take in a false edge that bends the map by metres for less than ½ c². The smallest
+      // a_k first; kept only if the re-solved TLS cost is lower; at most insertion_rounds edges.
+      for (int round = 0; round < opt.gnc.insertion_rounds; ++round) {
+        const std::vector<double> residual = pose_graph_detail::leave_one_out_residuals(problem, weights, candidate);
+        if (residual.empty()) break;
+        double sum = 0;
+        long rows = 0;
+        for (int e = 0; e < m; ++e)
+          if (!candidate[e] || weights[e].weight == 1.0) {
+            sum += s[e];
+            rows += PoseTraits<D>::kDoF;
+          }
+        const long redundancy =
+            rows - static_cast<long>(PoseTraits<D>::kDoF) * (static_cast<long>(problem.values().size()) - out.fixed);
+        if (redundancy <= 0) break;
+        const double limit = c2 * std::min(1.0, sum / static_cast<double>(redundancy));
+        int k = -1;
+        for (int e = 0; e < m; ++e)
+          if (candidate[e] && weights[e].weight == 0.0 && residual[e] > 0 && residual[e] < limit &&
+              (k < 0 || residual[e] < residual[k]))
+            k = e;
+        if (opt.gnc_log && k >= 0) {
+          char line[160];
+          std::snprintf(line, sizeof line, " insertion test: edge %d, a = %.4g, limit %.4g (variance factor %.4g)\n", k,
+                        residual[k], limit, sum / static_cast<double>(redundancy));
+          *opt.gnc_log << line << std::flush;
+        }
+        if (k < 0 || !try_change(k, 1.0)) break;
+        ++out.insertions;
         tls_descent();
       }
       // The inliers' least-squares optimum from their chordal relaxation, as a run without the
