@@ -104,7 +104,9 @@ def _driver(target: str, examples: int) -> int:
         if dt.kind == "f":
             return float_elems.map(lambda x: dt.type(x))
         if dt.kind == "c":
-            return st.builds(complex, float_elems, st.sampled_from([0.0, 1.0, np.nan, 1e300]))
+            # Converted first, as the floats are: 1e300 becomes inf in complex64 (Hypothesis refuses
+            # an element that the array's dtype cannot hold exactly).
+            return st.builds(complex, float_elems, st.sampled_from([0.0, 1.0, np.nan, 1e300])).map(lambda z: dt.type(z))
         if dt.kind == "b":
             return st.booleans()
         info = np.iinfo(dt)
