@@ -527,12 +527,19 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         last = last_before;
         return false;
       };
+      // The leave-one-out residuals at the current estimate; current says whether they still are
+      // (a change that was undone restores the estimate exactly, so the insertion test's first
+      // round reuses the deletion test's last residuals: one sparse inverse fewer).
+      std::vector<double> residual;
+      bool current = false;
       for (int round = 0; round < opt.gnc.deletion_rounds; ++round) {
-        const std::vector<double> residual = pose_graph_detail::leave_one_out_residuals(problem, weights, candidate);
+        residual = pose_graph_detail::leave_one_out_residuals(problem, weights, candidate);
+        current = true;
         int k = -1;
         for (int e = 0; e < static_cast<int>(residual.size()); ++e)
           if (weights[e].weight == 1.0 && residual[e] > c2 && (k < 0 || residual[e] > residual[k])) k = e;
         if (k < 0 || !try_change(k, 0.0)) break;  // not lower: back to where the test started, and stop
+        current = false;
         ++out.deletions;
         tls_descent();
       }
@@ -547,7 +554,8 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
       // would take in a false edge that bends the map by metres for less than ½ c². The smallest
       // a_k first; kept only if the re-solved TLS cost is lower; at most insertion_rounds edges.
       for (int round = 0; round < opt.gnc.insertion_rounds; ++round) {
-        const std::vector<double> residual = pose_graph_detail::leave_one_out_residuals(problem, weights, candidate);
+        if (!current) residual = pose_graph_detail::leave_one_out_residuals(problem, weights, candidate);
+        current = false;
         if (residual.empty()) break;
         double sum = 0;
         long rows = 0;
