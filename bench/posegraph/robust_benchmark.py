@@ -20,8 +20,9 @@ Run it with an interpreter that has `gtsam` and numpy (bench/README.md). For eac
      the angle of R_ref^T R), max and RMS, the RMS translation error relative to the extent of the
      graph (largest side of the bounding box of the reference positions), the precision and recall
      of the edges reported as outliers (kinema: its summary; GTSAM: weight < 0.5), and the time:
-     kinema's initialisation + solves (`init_seconds + solve_seconds` of --json, process wall time
-     of the work itself, file reading excluded), GTSAM's optimizer construction + optimize().
+     kinema's whole run (`total_seconds` of --json: reading the file, initialisation, the GNC
+     steps and every test after them) and the CPU time of its process; GTSAM's optimizer
+     construction + optimize() (its file reading excluded), wall and CPU.
 The cases run fraction by fraction (every set at 10 %, then every set at 30 %, ...), so that a run
 stopped early has the lower fractions of every set; the table lists them set by set.
 --time-limit S stops a run of either tool that takes longer than S seconds of wall time (GTSAM runs
@@ -34,6 +35,7 @@ import json
 import math
 import multiprocessing
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -170,14 +172,18 @@ def kinema_run(exe, path, tmp, extra, tag, limit=None):
     js = os.path.join(tmp, tag + ".json")
     out = os.path.join(tmp, tag + ".g2o")
     cmd = [exe, "pgo", path, "--quiet", "--json", js, "--output", out] + extra
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     try:
         r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=limit or None)
     except subprocess.TimeoutExpired:
         return None
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if r.returncode not in (0, 3):
         raise RuntimeError(f"{' '.join(cmd)}: exit {r.returncode}: {r.stderr}")
     with open(js) as f:
-        return json.load(f), out
+        summary = json.load(f)
+    summary["process_cpu_seconds"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return summary, out
 
 
 def main():
@@ -238,10 +244,8 @@ def main():
                         **pose_errors(read_poses(k_out), ref),
                         "precision": k_p,
                         "recall": k_r,
-                        "seconds": statistics.median(x[0]["init_seconds"] + x[0]["solve_seconds"] for x in k_runs),
-                        "cpu_seconds": statistics.median(
-                            x[0]["init_seconds"] + x[0]["solve_cpu_seconds"] for x in k_runs
-                        ),
+                        "seconds": statistics.median(x[0]["total_seconds"] for x in k_runs),
+                        "cpu_seconds": statistics.median(x[0]["process_cpu_seconds"] for x in k_runs),
                         "gnc_steps": k["gnc_iterations"],
                         "converged": k["converged"],
                     }
