@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 #include <sstream>
@@ -236,14 +237,15 @@ TEST(Gnc, LeaveOneOutResidualsPredictTheCostChangeOfLeavingOutOrPuttingBackAnEdg
   for (int k = 0; k < m; ++k) candidate[k] = pgo::is_odometry_edge(g.edges[k]) ? 0 : 1;
   // The problem of graph h with every candidate's weight 1 but edge `out`'s 0 (none: −1).
   std::vector<pgo::pose_graph_detail::WeightedLoss> weights(m);
-  auto residuals_at = [&](const io::PoseGraph<3>& h, int out) {
+  auto residuals_at = [&](const io::PoseGraph<3>& h, int out,
+                          double insertion_limit = std::numeric_limits<double>::infinity()) {
     std::vector<::ceres::LossFunction*> losses(m, nullptr);
     for (int k = 0; k < m; ++k) {
       weights[k].weight = k == out ? 0.0 : 1.0;
       if (candidate[k]) losses[k] = &weights[k];
     }
     pgo::PoseGraphProblem<3> problem(h, losses);
-    return std::make_pair(pgo::pose_graph_detail::leave_one_out_residuals(problem, weights, candidate),
+    return std::make_pair(pgo::pose_graph_detail::leave_one_out_residuals(problem, weights, candidate, insertion_limit),
                           problem.squared_residual(std::max(out, 0)));
   };
   const std::vector<double> d = residuals_at(g, -1).first;
@@ -273,6 +275,12 @@ TEST(Gnc, LeaveOneOutResidualsPredictTheCostChangeOfLeavingOutOrPuttingBackAnEdg
     ASSERT_EQ(static_cast<int>(a.size()), m);
     EXPECT_NEAR(a[k], drop, 1e-2 * drop + 1e-9) << k;
     EXPECT_LE(a[k], s_k * (1 + 1e-12)) << k;  // (I + P)⁻¹ ≤ I
+    // With a limit below it, an outlier gets the lower bound of its a_k from the diagonal blocks
+    // of Σ alone (the exact a_k, by solves, only when that bound is below the limit).
+    const double bound = residuals_at(g_without_values, k, 0.0).first[k];
+    EXPECT_GT(bound, 0.0) << k;
+    EXPECT_LE(bound, a[k] * (1 + 1e-12)) << k;
+    EXPECT_EQ(residuals_at(g_without_values, k, bound * (1 + 1e-9)).first[k], a[k]) << k;  // above it: exact
     ++checked;
   }
   EXPECT_GT(checked, 5);

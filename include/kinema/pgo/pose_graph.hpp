@@ -60,6 +60,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <ostream>
 #include <stdexcept>
@@ -195,43 +196,74 @@ inline void accumulate(SolveSummary& total, const SolveSummary& s) {
 // joins and the rest is solved again, to first order (exact for linear least squares: the
 // leave-one-out identities of regression diagnostics, Cook & Weisberg, "Residuals and Influence in
 // Regression", 1982, section 2.2; a_k is the squared prediction residual of edge k from the
-// others). The blocks of Σ they need (J_k touches the two poses of the edge) lie on the pattern of
-// the factor of JᵀJ, whose structure holds the rows of the outliers too (detail/sparse_inverse.hpp).
-// An inlier whose removal would leave a pose undetermined (I − J_k Σ J_kᵀ singular) gets 0, as do
-// the edges that are not candidates; a singular JᵀJ gives none at all (an empty vector).
+// others). The outliers' rows are not in J, nor in the pattern of its factor (a false loop
+// closure joins two random poses: its rows would fill the factor in). An inlier's blocks of Σ
+// (J_k touches the two poses of the edge) lie on that pattern (detail/sparse_inverse.hpp). An
+// outlier's off-diagonal block in general does not: as [Σ_ii Σ_ij; Σ_ji Σ_jj] ⪯ 2 diag(Σ_ii, Σ_jj)
+// (the difference is the same block matrix with Σ_ij negated, positive semidefinite too), the
+// diagonal blocks alone give a lower bound on a_k, and when that bound is at least
+// insertion_limit it is what the outlier gets; otherwise a_k is computed exactly, Σ J_kᵀ by
+// solves with the factor. An inlier whose removal would leave a pose undetermined
+// (I − J_k Σ J_kᵀ singular) gets 0, as do the edges that are not candidates; a singular JᵀJ gives
+// none at all (an empty vector).
 template <int D>
 std::vector<double> leave_one_out_residuals(PoseGraphProblem<D>& problem, const std::vector<WeightedLoss>& weights,
-                                            const std::vector<char>& candidate) {
+                                            const std::vector<char>& candidate,
+                                            double insertion_limit = std::numeric_limits<double>::infinity()) {
   constexpr int kDoF = PoseTraits<D>::kDoF;
   using Mat = Eigen::Matrix<double, kDoF, kDoF>;
+  using Vec = Eigen::Matrix<double, kDoF, 1>;
   const int m = static_cast<int>(candidate.size());
   std::vector<double*> free_blocks;
   for (auto& v : problem.values())
     if (!problem.problem().IsParameterBlockConstant(v.data())) free_blocks.push_back(v.data());
+  // Every edge's rows, in the order of the edges (the columns: kDoF per free pose, in order): the
+  // edges out of the problem (weight 0) go back in for the evaluation.
+  std::vector<int> inactive;
+  for (int k = 0; k < m; ++k)
+    if (!problem.active(k)) {
+      inactive.push_back(k);
+      problem.set_active(k, true);
+    }
   ::ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = free_blocks;
+  eo.residual_blocks = problem.residual_blocks();
   eo.apply_loss_function = false;  // every edge's own rows; JᵀJ weights them below
   ::ceres::CRSMatrix crs;
   std::vector<double> r;
   double cost = 0;
-  if (!problem.problem().Evaluate(eo, &cost, &r, nullptr, &crs)) return {};
-  // J: the rows of edge k times √w_k (w = 0 keeps them in the structure, as zeros).
-  std::vector<double> weighted = crs.values;
+  const bool evaluated = problem.problem().Evaluate(eo, &cost, &r, nullptr, &crs);
+  for (int k : inactive) problem.set_active(k, false);
+  if (!evaluated) return {};
+  auto weight_of = [&](int k) { return candidate[k] ? weights[k].weight : 1.0; };
+  // J: the rows of the edges of positive weight, edge k's times √w_k.
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(crs.values.size());
   for (int k = 0; k < m; ++k) {
-    const double w = candidate[k] ? weights[k].weight : 1.0;
-    if (w == 1.0) continue;
-    for (int p = crs.rows[kDoF * k]; p < crs.rows[kDoF * (k + 1)]; ++p) weighted[p] *= std::sqrt(w);
+    const double w = weight_of(k);
+    if (!(w > 0)) continue;
+    const double root = std::sqrt(w);
+    for (int row = kDoF * k; row < kDoF * (k + 1); ++row)
+      for (int p = crs.rows[row]; p < crs.rows[row + 1]; ++p)
+        entries.emplace_back(row, crs.cols[p], root * crs.values[p]);
   }
-  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> J(
-      crs.num_rows, crs.num_cols, static_cast<Eigen::Index>(weighted.size()), crs.rows.data(), crs.cols.data(),
-      weighted.data());
+  Eigen::SparseMatrix<double> J(crs.num_rows, crs.num_cols);
+  J.setFromTriplets(entries.begin(), entries.end());
   const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(J.transpose()) * J;
   std::vector<double> out(m, 0.0);
+  // e_kᵀ M⁻¹ e_k for a symmetric M, or 0 when M is not safely positive definite.
+  auto quadratic = [](const Mat& M, const Vec& e) {
+    const Eigen::SelfAdjointEigenSolver<Mat> eig(0.5 * (M + M.transpose()));
+    if (!(eig.eigenvalues().minCoeff() > 1e-9)) return 0.0;
+    const Vec u = eig.eigenvectors().transpose() * e;
+    return u.dot(eig.eigenvalues().cwiseInverse().cwiseProduct(u));
+  };
   try {
     const covariance_detail::SparseInverse inv(H, 1e-14);
     std::vector<int> cols;
     for (int k = 0; k < m; ++k) {
-      if (!candidate[k] || (weights[k].weight != 1.0 && weights[k].weight != 0.0)) continue;
+      const double w = weights.empty() ? 1.0 : weights[k].weight;
+      if (!candidate[k] || (w != 1.0 && w != 0.0)) continue;
       cols.clear();
       for (int row = kDoF * k; row < kDoF * (k + 1); ++row)
         for (int p = crs.rows[row]; p < crs.rows[row + 1]; ++p) cols.push_back(crs.cols[p]);
@@ -242,16 +274,29 @@ std::vector<double> leave_one_out_residuals(PoseGraphProblem<D>& problem, const 
       for (int row = 0; row < kDoF; ++row)
         for (int p = crs.rows[kDoF * k + row]; p < crs.rows[kDoF * k + row + 1]; ++p)
           Jk(row, std::lower_bound(cols.begin(), cols.end(), crs.cols[p]) - cols.begin()) = crs.values[p];
+      const Vec e = Eigen::Map<const Vec>(r.data() + kDoF * k);
+      const bool inlier = w == 1.0;
+      if (inlier) {
+        for (int a = 0; a < nc; ++a)
+          for (int b = 0; b <= a; ++b) S(a, b) = S(b, a) = inv.inverse(cols[a], cols[b]);
+        out[k] = quadratic(Mat(Mat::Identity() - Jk * S * Jk.transpose()), e);
+        continue;
+      }
+      // An outlier: the bound from 2 diag(Σ_ii, Σ_jj) first (the columns of one pose: col / kDoF).
       for (int a = 0; a < nc; ++a)
-        for (int b = 0; b <= a; ++b) S(a, b) = S(b, a) = inv.inverse(cols[a], cols[b]);
-      const Mat P = Jk * S * Jk.transpose();
-      const bool inlier = weights[k].weight == 1.0;
-      const Mat M = inlier ? Mat(Mat::Identity() - P) : Mat(Mat::Identity() + P);
-      const Eigen::SelfAdjointEigenSolver<Mat> eig(0.5 * (M + M.transpose()));
-      if (!(eig.eigenvalues().minCoeff() > 1e-9)) continue;
-      const Eigen::Matrix<double, kDoF, 1> e = Eigen::Map<const Eigen::Matrix<double, kDoF, 1>>(r.data() + kDoF * k);
-      const Eigen::Matrix<double, kDoF, 1> u = eig.eigenvectors().transpose() * e;
-      out[k] = u.dot(eig.eigenvalues().cwiseInverse().cwiseProduct(u));
+        for (int b = 0; b <= a; ++b)
+          S(a, b) = S(b, a) = cols[a] / kDoF == cols[b] / kDoF ? 2 * inv.inverse(cols[a], cols[b]) : 0.0;
+      const double bound = quadratic(Mat(Mat::Identity() + Jk * S * Jk.transpose()), e);
+      if (bound >= insertion_limit) {
+        out[k] = bound;
+        continue;
+      }
+      Eigen::MatrixXd JkT = Eigen::MatrixXd::Zero(crs.num_cols, kDoF);
+      for (int a = 0; a < nc; ++a) JkT.row(cols[a]) = Jk.col(a).transpose();
+      const Eigen::MatrixXd X = inv.solve(JkT);  // Σ J_kᵀ
+      Mat P = Mat::Zero();
+      for (int a = 0; a < nc; ++a) P += Jk.col(a) * X.row(cols[a]);
+      out[k] = quadratic(Mat(Mat::Identity() + P), e);
     }
   } catch (const std::runtime_error&) {
     return {};
@@ -390,6 +435,9 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
 
   SolveSummary last;
   auto solve = [&](int max_iterations) {
+    // gnc: the edges of weight 0 out of the problem (no rows, no fill-in), the others in.
+    for (int k = 0; k < static_cast<int>(weights.size()); ++k)
+      if (candidate[k]) problem.set_active(k, weights[k].weight > 0);
     SolverOptions so = opt.solver;
     so.max_iterations = max_iterations;
     last = problem.solve(so);
@@ -532,8 +580,30 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
       // round reuses the deletion test's last residuals: one sparse inverse fewer).
       std::vector<double> residual;
       bool current = false;
+      // The insertion test's limit on a_k at the current estimate, c² · min(1, σ̂²) (below); σ̂²
+      // from the inliers' Σ s and their redundancy (their residual rows less the free
+      // coordinates). Negative when the inliers have no redundancy (no test).
+      double variance_factor = 0;
+      auto insertion_limit = [&] {
+        double sum = 0;
+        long rows = 0;
+        for (int e = 0; e < m; ++e)
+          if (!candidate[e] || weights[e].weight == 1.0) {
+            sum += s[e];
+            rows += PoseTraits<D>::kDoF;
+          }
+        const long redundancy =
+            rows - static_cast<long>(PoseTraits<D>::kDoF) * (static_cast<long>(problem.values().size()) - out.fixed);
+        if (redundancy <= 0) return -1.0;
+        variance_factor = sum / static_cast<double>(redundancy);
+        return c2 * std::min(1.0, variance_factor);
+      };
+      auto residuals_now = [&] {
+        return pose_graph_detail::leave_one_out_residuals(problem, weights, candidate,
+                                                          std::max(0.0, insertion_limit()));
+      };
       for (int round = 0; round < opt.gnc.deletion_rounds; ++round) {
-        residual = pose_graph_detail::leave_one_out_residuals(problem, weights, candidate);
+        residual = residuals_now();
         current = true;
         int k = -1;
         for (int e = 0; e < static_cast<int>(residual.size()); ++e)
@@ -554,20 +624,11 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
       // would take in a false edge that bends the map by metres for less than ½ c². The smallest
       // a_k first; kept only if the re-solved TLS cost is lower; at most insertion_rounds edges.
       for (int round = 0; round < opt.gnc.insertion_rounds; ++round) {
-        if (!current) residual = pose_graph_detail::leave_one_out_residuals(problem, weights, candidate);
+        const double limit = insertion_limit();
+        if (limit < 0) break;
+        if (!current) residual = residuals_now();
         current = false;
         if (residual.empty()) break;
-        double sum = 0;
-        long rows = 0;
-        for (int e = 0; e < m; ++e)
-          if (!candidate[e] || weights[e].weight == 1.0) {
-            sum += s[e];
-            rows += PoseTraits<D>::kDoF;
-          }
-        const long redundancy =
-            rows - static_cast<long>(PoseTraits<D>::kDoF) * (static_cast<long>(problem.values().size()) - out.fixed);
-        if (redundancy <= 0) break;
-        const double limit = c2 * std::min(1.0, sum / static_cast<double>(redundancy));
         int k = -1;
         for (int e = 0; e < m; ++e)
           if (candidate[e] && weights[e].weight == 0.0 && residual[e] > 0 && residual[e] < limit &&
@@ -576,7 +637,7 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         if (opt.gnc_log && k >= 0) {
           char line[160];
           std::snprintf(line, sizeof line, " insertion test: edge %d, a = %.4g, limit %.4g (variance factor %.4g)\n", k,
-                        residual[k], limit, sum / static_cast<double>(redundancy));
+                        residual[k], limit, variance_factor);
           *opt.gnc_log << line << std::flush;
         }
         if (k < 0 || !try_change(k, 1.0)) break;

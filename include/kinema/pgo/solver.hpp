@@ -10,6 +10,7 @@
 
 #include <ceres/ceres.h>
 
+#include <array>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -144,9 +145,12 @@ inline SolveSummary levenberg_marquardt(::ceres::Problem& problem, const SolverO
 }  // namespace solver_detail
 
 // A pose graph as a ceres::Problem: the vertex values (in kinema's storage), one residual block
-// per edge (in the order of g.edges, each with its loss function or none) and the anchors held
-// constant. Solving it several times from where the last solve stopped (the steps of GNC,
-// pgo/pose_graph.hpp) reuses the problem. Not copyable: Ceres holds pointers into it.
+// per edge (each with its loss function or none) and the anchors held constant. Solving it several
+// times from where the last solve stopped (the steps of GNC, pgo/pose_graph.hpp) reuses the
+// problem. An edge can be taken out of the problem and put back (set_active): a robust run takes
+// out the edges of weight 0, whose rows would otherwise stay in the structure of JᵀJ and fill its
+// Cholesky factor in (a false loop closure joins two random poses). Not copyable: Ceres holds
+// pointers into it.
 template <int D>
 class PoseGraphProblem {
  public:
@@ -157,19 +161,22 @@ class PoseGraphProblem {
   // losses: empty, or one per edge (nullptr: plain least squares); not owned, they must outlive
   // the problem.
   explicit PoseGraphProblem(const io::PoseGraph<D>& g, const std::vector<::ceres::LossFunction*>& losses = {})
-      : problem_(problem_options()) {
+      : problem_(problem_options()), losses_(losses) {
     if (!losses.empty() && losses.size() != g.edges.size())
       throw std::invalid_argument("PoseGraphProblem: one loss function per edge, or none");
     x_.resize(g.vertices.size());
     for (size_t k = 0; k < g.vertices.size(); ++k) x_[k] = Traits::group(g.vertices[k].pose).storage();
     for (auto& xk : x_) problem_.AddParameterBlock(xk.data(), kAmbient, &manifold_);
-    blocks_.reserve(g.edges.size());
-    for (size_t k = 0; k < g.edges.size(); ++k) {
+    const size_t m = g.edges.size();
+    costs_.reserve(m);
+    ends_.reserve(m);
+    blocks_.assign(m, nullptr);
+    for (size_t k = 0; k < m; ++k) {
       const auto& e = g.edges[k];
       const Eigen::Matrix<double, kDoF, kDoF> S = sqrt_information<kDoF>(e.information, &whitening_);
-      const int i = g.index_of.at(e.from), j = g.index_of.at(e.to);
-      blocks_.push_back(problem_.AddResidualBlock(new Cost(Traits::group(e.measurement), S),
-                                                  losses.empty() ? nullptr : losses[k], x_[i].data(), x_[j].data()));
+      costs_.push_back(std::make_unique<Cost>(Traits::group(e.measurement), S));
+      ends_.push_back({g.index_of.at(e.from), g.index_of.at(e.to)});
+      set_active(static_cast<int>(k), true);
     }
     for (int a : anchor_indices(g)) {
       problem_.SetParameterBlockConstant(x_[a].data());
@@ -179,9 +186,9 @@ class PoseGraphProblem {
   PoseGraphProblem(const PoseGraphProblem&) = delete;
   PoseGraphProblem& operator=(const PoseGraphProblem&) = delete;
 
-  // Levenberg-Marquardt from the current values. Fills the solver fields of the summary
-  // (costs with the loss functions applied, iterations, times, termination); throws when Ceres
-  // fails (a numerical failure, not an iteration cap).
+  // Levenberg-Marquardt from the current values, over the active edges. Fills the solver fields
+  // of the summary (costs with the loss functions applied, iterations, times, termination);
+  // throws when Ceres fails (a numerical failure, not an iteration cap).
   SolveSummary solve(const SolverOptions& opt) {
     SolveSummary out = solver_detail::levenberg_marquardt(problem_, opt);
     out.poses = static_cast<int>(x_.size());
@@ -191,11 +198,26 @@ class PoseGraphProblem {
     return out;
   }
 
-  // s = rᵀΩr = ‖S r‖² of edge k at the current values (no loss function applied).
+  // Puts edge k into the problem (active) or takes it out; every edge starts active.
+  void set_active(int k, bool active) {
+    if (active == (blocks_.at(k) != nullptr)) return;
+    if (active) {
+      blocks_[k] = problem_.AddResidualBlock(costs_[k].get(), losses_.empty() ? nullptr : losses_[k],
+                                             x_[ends_[k][0]].data(), x_[ends_[k][1]].data());
+    } else {
+      problem_.RemoveResidualBlock(blocks_[k]);
+      blocks_[k] = nullptr;
+    }
+  }
+  bool active(int k) const { return blocks_.at(k) != nullptr; }
+
+  // s = rᵀΩr = ‖S r‖² of edge k at the current values (no loss function applied), active or not.
   double squared_residual(int k) const {
-    double cost = 0;
-    problem_.EvaluateResidualBlock(blocks_.at(k), /*apply_loss_function=*/false, &cost, nullptr, nullptr);
-    return 2 * cost;
+    const double* parameters[2] = {x_[ends_.at(k)[0]].data(), x_[ends_[k][1]].data()};
+    Eigen::Matrix<double, kDoF, 1> r;
+    if (!costs_[k]->Evaluate(parameters, r.data(), nullptr))
+      throw std::runtime_error("pose graph: the residual of edge " + std::to_string(k) + " cannot be evaluated");
+    return r.squaredNorm();
   }
 
   void write_to(io::PoseGraph<D>& g) const {
@@ -205,6 +227,9 @@ class PoseGraphProblem {
 
   ::ceres::Problem& problem() { return problem_; }
   std::vector<Storage>& values() { return x_; }  // per vertex, in the order of g.vertices
+  // Per edge, in the order of g.edges: its residual block, nullptr while the edge is not active.
+  // (Ceres's own order of the blocks changes as edges leave and return: Evaluate must be given
+  // these.)
   const std::vector<::ceres::ResidualBlockId>& residual_blocks() const { return blocks_; }
   const WhiteningReport& whitening() const { return whitening_; }
   int fixed() const { return fixed_; }
@@ -215,15 +240,18 @@ class PoseGraphProblem {
   static ::ceres::Problem::Options problem_options() {
     ::ceres::Problem::Options po;
     po.manifold_ownership = ::ceres::DO_NOT_TAKE_OWNERSHIP;
-    po.cost_function_ownership = ::ceres::TAKE_OWNERSHIP;
+    po.cost_function_ownership = ::ceres::DO_NOT_TAKE_OWNERSHIP;  // costs_ owns them
     po.loss_function_ownership = ::ceres::DO_NOT_TAKE_OWNERSHIP;
-    po.enable_fast_removal = false;
+    po.enable_fast_removal = true;  // set_active: removal in constant time
     return po;
   }
 
   Manifold manifold_;  // before problem_: Ceres refers to it until the problem is destroyed
   std::vector<Storage> x_;
+  std::vector<std::unique_ptr<Cost>> costs_;  // before problem_, which refers to them
   ::ceres::Problem problem_;
+  std::vector<::ceres::LossFunction*> losses_;
+  std::vector<std::array<int, 2>> ends_;  // the vertex indices of each edge
   std::vector<::ceres::ResidualBlockId> blocks_;
   WhiteningReport whitening_;
   int fixed_ = 0;

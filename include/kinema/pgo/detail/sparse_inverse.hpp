@@ -1,7 +1,7 @@
 // The entries of H⁻¹ of a sparse symmetric positive definite H on the sparsity pattern of its
 // LDLᵀ factor, by the Takahashi recursion (pgo/covariance.hpp describes it): the marginal
-// covariances of the poses (pgo/covariance.hpp) and the deletion residuals of GNC's last test
-// (pgo/pose_graph.hpp) read their blocks from it.
+// covariances of the poses (pgo/covariance.hpp) and the leave-one-out residuals of GNC's deletion
+// and insertion tests (pgo/pose_graph.hpp) read their blocks from it.
 #pragma once
 
 #include <Eigen/Core>
@@ -68,6 +68,8 @@ class SparseInverse {
 
   // (H⁻¹)_{ab} for a, b indices of H (both on the pattern: e.g. within one diagonal block of H).
   double inverse(int a, int b) const { return at(perm_(a), perm_(b)); }
+  // H⁻¹ B, by the factor (for the entries of H⁻¹ off its pattern).
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const { return ldlt_.solve(B); }
 
  private:
   static std::string rank_message() {
