@@ -6,7 +6,7 @@
 //   kinema pgo [FILE.g2o] [--init chordal|odometry|certified] [--robust none|huber|cauchy|gnc]
 //              [--certify [--certify-tolerance ETA] [--certify-max-rank R]]
 //              [--robust-threshold C] [--inlier-probability P] [--known-inliers odometry|none]
-//              [--gnc-mu-step F] [--gnc-max-iterations N] [--max-iterations N]
+//              [--gnc-mu-step F] [--gnc-max-iterations N] [--gnc-snooping-level A] [--max-iterations N]
 //              [--output OUT.g2o [--drop-outliers]] [--covariance COV.txt] [--plot OUT.png] [--threads N]
 //              [--write-initial INIT.g2o] [--json SUMMARY.json] [--rings N] [--per-ring N]
 //              [--sigma-rotation S] [--sigma-translation S]
@@ -54,6 +54,7 @@ struct PgoArgs {
   double inlier_probability = 0.99;
   std::string known_inliers = "odometry";
   double gnc_mu_step = 1.4;
+  double gnc_snooping_level = 1e-3;
   int gnc_max_iterations = 100;
   bool gnc_least_squares_first = false;
   bool drop_outliers = false;
@@ -152,6 +153,7 @@ int run(PgoArgs& a, kinema::io::PoseGraph<D> g, const std::string& name, Clock::
   opt.inlier_probability = a.inlier_probability;
   opt.known_inliers = pgo::parse_known_inliers(a.known_inliers);
   opt.gnc.mu_step = a.gnc_mu_step;
+  opt.gnc.snooping_level = a.gnc_snooping_level;
   opt.gnc.max_iterations = a.gnc_max_iterations;
   opt.gnc.least_squares_first = a.gnc_least_squares_first;
   opt.solver.max_iterations = a.max_iterations;
@@ -192,9 +194,9 @@ int run(PgoArgs& a, kinema::io::PoseGraph<D> g, const std::string& name, Clock::
     if (opt.robust == pgo::RobustKind::kGnc)
       std::printf(
           "  GNC steps               %d (final mu %.4g), TLS descent %d rounds (%d edges changed), deletion test %d "
-          "left out, insertion test %d put back, chordal restart %s, %d solves\n",
-          s.gnc_iterations, s.gnc_final_mu, s.polish_rounds, s.polish_changes, s.deletions, s.insertions,
-          s.chordal_restart ? "kept" : "not kept", s.solves);
+          "left out (%d studentised), insertion test %d put back, chordal restart %s, %d solves\n",
+          s.gnc_iterations, s.gnc_final_mu, s.polish_rounds, s.polish_changes, s.deletions, s.studentised_deletions,
+          s.insertions, s.chordal_restart ? "kept" : "not kept", s.solves);
     std::printf("  outliers                %zu of %d edges%s%s\n", s.outliers.size(), s.edges,
                 s.outliers.empty() ? "" : ": ", outlier_list(g, s.outliers, 20).c_str());
   }
@@ -227,7 +229,8 @@ int run(PgoArgs& a, kinema::io::PoseGraph<D> g, const std::string& name, Clock::
        << ", \"solves\": " << s.solves << ", \"gnc_iterations\": " << s.gnc_iterations
        << ", \"gnc_final_mu\": " << s.gnc_final_mu << ", \"polish_rounds\": " << s.polish_rounds
        << ", \"polish_changes\": " << s.polish_changes << ", \"deletions\": " << s.deletions
-       << ", \"insertions\": " << s.insertions << ", \"chordal_restart\": " << (s.chordal_restart ? "true" : "false")
+       << ", \"studentised_deletions\": " << s.studentised_deletions << ", \"insertions\": " << s.insertions
+       << ", \"chordal_restart\": " << (s.chordal_restart ? "true" : "false")
        << ", \"known_inliers\": " << s.known_inliers << ", \"outliers\": [";
     for (size_t n = 0; n < s.outliers.size(); ++n) {
       const auto& e = g.edges[s.outliers[n]];
@@ -375,6 +378,11 @@ Command add_pgo(CLI::App& app) {
   pgo->add_option("--known-inliers", a.known_inliers,
                   "edges never treated as outliers: odometry (consecutive ids) or none")
       ->check(CLI::IsMember({"odometry", "none"}))
+      ->capture_default_str();
+  pgo->add_option("--gnc-snooping-level", a.gnc_snooping_level,
+                  "GNC: family-wise level of the deletion test's studentised form (the chance that it leaves out an "
+                  "inlier when the information matrices are right up to a common scale)")
+      ->check(CLI::Range(1e-12, 0.5))
       ->capture_default_str();
   pgo->add_option("--gnc-mu-step", a.gnc_mu_step, "GNC: factor of mu per step")
       ->check(CLI::Range(1.0 + 1e-9, 1e9))

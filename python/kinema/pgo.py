@@ -60,8 +60,9 @@ class PoseGraphSummary:
     false for the other robust kinds) count its steps as ``docs/pose-graph.md`` numbers them:
     ``gnc_iterations`` weighted steps ending at ``gnc_final_mu``, ``polish_rounds`` rounds of the
     TLS descent that moved ``polish_changes`` edges, ``deletions`` inliers left out by the
-    deletion test, ``insertions`` outliers put back by the insertion test, and
-    ``chordal_restart``: the inliers' solve from their own chordal start was kept.
+    deletion test (``studentised_deletions`` of them by its studentised form), ``insertions``
+    outliers put back by the insertion test, and ``chordal_restart``: the inliers' solve from
+    their own chordal start was kept.
     """
 
     init: str
@@ -78,6 +79,7 @@ class PoseGraphSummary:
     polish_rounds: int
     polish_changes: int
     deletions: int
+    studentised_deletions: int
     insertions: int
     chordal_restart: bool
     known_inliers: int
@@ -564,6 +566,7 @@ class PoseGraph:
             polish_rounds=int(s["polish_rounds"]),
             polish_changes=int(s["polish_changes"]),
             deletions=int(s["deletions"]),
+            studentised_deletions=int(s["studentised_deletions"]),
             insertions=int(s["insertions"]),
             chordal_restart=bool(s["chordal_restart"]),
             known_inliers=int(s["known_inliers"]),

@@ -270,6 +270,7 @@ nb::tuple optimize(io::PoseGraph<D> g, const Ints& prior_ids, const Doubles& pri
   summary["polish_rounds"] = s.polish_rounds;
   summary["polish_changes"] = s.polish_changes;
   summary["deletions"] = s.deletions;
+  summary["studentised_deletions"] = s.studentised_deletions;
   summary["insertions"] = s.insertions;
   summary["chordal_restart"] = s.chordal_restart;
   summary["known_inliers"] = s.known_inliers;

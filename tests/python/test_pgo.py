@@ -102,6 +102,7 @@ def test_same_optimum_as_the_program(tmp_path, robust):
         "polish_rounds",
         "polish_changes",
         "deletions",
+        "studentised_deletions",
         "insertions",
         "chordal_restart",
         "known_inliers",

@@ -39,7 +39,11 @@
 //      a large deletion residual d_k (pose_graph_detail::leave_one_out_residuals: twice the drop of the
 //      least-squares cost when it is left out, to first order); the inlier with the largest d_k,
 //      when d_k > c², leaves, and stays out (followed by the TLS descent again) only if the TLS
-//      cost went down; at most deletion_rounds edges.
+//      cost went down; else its studentised form (data snooping): the inlier with the largest
+//      d_k / min(1, σ̂²_(k)) (σ̂²_(k): the variance factor of the other candidate inliers), when
+//      above the χ²_d quantile at 1 − snooping_level / n, leaves for good if its re-solved drop
+//      passes the same test (where the information matrices are conservative a false edge can
+//      bend the map for less than TLS charges); at most deletion_rounds edges.
 //   7. kinema's addition: insertion test, the mirror of 6. for the outliers. A true edge that GNC
 //      rejected while the map was bent, and that the map, settled without it, no longer fits
 //      (s > c²), can still have a small insertion residual a_k (leave_one_out_residuals: twice
@@ -117,7 +121,11 @@ struct GncOptions {
   // After the rounded solve (4. above): rounds of TLS descent at most (5. above).
   int polish_rounds = 10;
   // After the TLS descent: inliers left out by the deletion test at most (6. above; 0: no test).
-  int deletion_rounds = 20;
+  int deletion_rounds = 100;
+  // The studentised form of the deletion test: the probability, when every edge left in is an
+  // inlier and the information matrices are right up to a common scale, that it leaves one out
+  // (a family-wise level: each edge is tested at snooping_level / n, n the candidate inliers).
+  double snooping_level = 1e-3;
   // Then: outliers put back by the insertion test at most (7. above; 0: no test).
   int insertion_rounds = 20;
   // Last: the inliers solved again from their chordal relaxation (8. above), kept when lower.
@@ -159,6 +167,7 @@ struct PoseGraphSummary : SolveSummary {
   int polish_rounds = 0;             // TLS descent rounds that changed an edge (5. above)
   int polish_changes = 0;            // edges that changed side in them
   int deletions = 0;                 // inliers left out by the deletion test (6. above)
+  int studentised_deletions = 0;     // of them, by its studentised form
   int insertions = 0;                // outliers put back by the insertion test (7. above)
   bool chordal_restart = false;      // the inliers' solve from their chordal relaxation was kept (8. above)
   int known_inliers = 0;             // edges that could not be outliers
@@ -203,13 +212,16 @@ inline void accumulate(SolveSummary& total, const SolveSummary& s) {
 // (the difference is the same block matrix with Σ_ij negated, positive semidefinite too), the
 // diagonal blocks alone give a lower bound on a_k, and when that bound is at least
 // insertion_limit it is what the outlier gets; otherwise a_k is computed exactly, Σ J_kᵀ by
-// solves with the factor. An inlier whose removal would leave a pose undetermined
+// solves with the factor. redundancy_numbers, when given, gets each candidate inlier's
+// redundancy number r_k = d − tr(J_k Σ J_kᵀ) (Baarda 1968: its share of the redundancy; they sum
+// to the redundancy of the whole problem over all its edges). An inlier whose removal would leave a pose undetermined
 // (I − J_k Σ J_kᵀ singular) gets 0, as do the edges that are not candidates; a singular JᵀJ gives
 // none at all (an empty vector).
 template <int D>
 std::vector<double> leave_one_out_residuals(PoseGraphProblem<D>& problem, const std::vector<WeightedLoss>& weights,
                                             const std::vector<char>& candidate,
-                                            double insertion_limit = std::numeric_limits<double>::infinity()) {
+                                            double insertion_limit = std::numeric_limits<double>::infinity(),
+                                            std::vector<double>* redundancy_numbers = nullptr) {
   constexpr int kDoF = PoseTraits<D>::kDoF;
   using Mat = Eigen::Matrix<double, kDoF, kDoF>;
   using Vec = Eigen::Matrix<double, kDoF, 1>;
@@ -251,6 +263,7 @@ std::vector<double> leave_one_out_residuals(PoseGraphProblem<D>& problem, const 
   J.setFromTriplets(entries.begin(), entries.end());
   const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(J.transpose()) * J;
   std::vector<double> out(m, 0.0);
+  if (redundancy_numbers) redundancy_numbers->assign(m, 0.0);
   // e_kᵀ M⁻¹ e_k for a symmetric M, or 0 when M is not safely positive definite.
   auto quadratic = [](const Mat& M, const Vec& e) {
     const Eigen::SelfAdjointEigenSolver<Mat> eig(0.5 * (M + M.transpose()));
@@ -279,7 +292,9 @@ std::vector<double> leave_one_out_residuals(PoseGraphProblem<D>& problem, const 
       if (inlier) {
         for (int a = 0; a < nc; ++a)
           for (int b = 0; b <= a; ++b) S(a, b) = S(b, a) = inv.inverse(cols[a], cols[b]);
-        out[k] = quadratic(Mat(Mat::Identity() - Jk * S * Jk.transpose()), e);
+        const Mat P = Jk * S * Jk.transpose();
+        out[k] = quadratic(Mat(Mat::Identity() - P), e);
+        if (redundancy_numbers) (*redundancy_numbers)[k] = kDoF - P.trace();
         continue;
       }
       // An outlier: the bound from 2 diag(Σ_ii, Σ_jj) first (the columns of one pose: col / kDoF).
@@ -377,6 +392,8 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
   if (opt.robust_threshold < 0 || !std::isfinite(opt.robust_threshold))
     throw std::invalid_argument("robust threshold must be positive (or 0 for the default)");
   if (!(opt.gnc.mu_step > 1)) throw std::invalid_argument("GNC mu step must be > 1");
+  if (!(opt.gnc.snooping_level > 0 && opt.gnc.snooping_level < 1))
+    throw std::invalid_argument("GNC snooping level must be in (0, 1)");
   const std::vector<char> known = known_inlier_mask(g, opt);
   require_connected(g);
 
@@ -534,11 +551,13 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
       // TLS descent: an outlier that fits (s ≤ c²) lowers the TLS cost by rejoining, an inlier
       // with s > c² by leaving; reclassify, solve again, until no edge changes side. Each round
       // lowers ½ Σ min(s, c²), so this ends (at most polish_rounds rounds).
+      // Edges left out by the studentised deletion test (below) stay out.
+      std::vector<char> snooped(m, 0);
       auto tls_descent = [&] {
         for (int round = 0; round < opt.gnc.polish_rounds; ++round) {
           int changed = 0;
           for (int k = 0; k < m; ++k) {
-            if (!candidate[k]) continue;
+            if (!candidate[k] || snooped[k]) continue;
             const double w = s[k] <= c2 ? 1.0 : 0.0;
             changed += w != weights[k].weight ? 1 : 0;
             weights[k].weight = w;
@@ -558,17 +577,16 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         for (int k = 0; k < m; ++k) sum += candidate[k] ? std::min(s[k], c2) : s[k];
         return 0.5 * sum;
       };
-      // One change of side of edge k (weight 0 or 1), kept only if the re-solved graph has a lower
-      // TLS cost; otherwise everything is put back as it was. Returns whether it was kept.
-      auto try_change = [&](int k, double weight) {
-        const double before = tls_cost();
+      // One change of side of edge k (weight 0 or 1), kept only if keep() holds for the re-solved
+      // graph; otherwise everything is put back as it was. Returns whether it was kept.
+      auto try_change = [&](int k, double weight, auto&& keep) {
         const std::vector<typename PoseTraits<D>::Storage> values = problem.values();
         const std::vector<double> s_before = s;
         const SolveSummary last_before = last;
         const double old_weight = weights[k].weight;
         weights[k].weight = weight;
         solve(opt.solver.max_iterations);
-        if (tls_cost() < before) return true;
+        if (keep()) return true;
         weights[k].weight = old_weight;
         std::copy(values.begin(), values.end(), problem.values().begin());
         s = s_before;
@@ -583,34 +601,99 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
       // The insertion test's limit on a_k at the current estimate, c² · min(1, σ̂²) (below); σ̂²
       // from the inliers' Σ s and their redundancy (their residual rows less the free
       // coordinates). Negative when the inliers have no redundancy (no test).
-      double variance_factor = 0;
-      auto insertion_limit = [&] {
-        double sum = 0;
+      struct InlierFit {
+        double sum = 0;       // Σ s over the inliers (the known inliers among them)
+        long redundancy = 0;  // their residual rows less the free coordinates
+      };
+      auto inlier_fit = [&] {
+        InlierFit f;
         long rows = 0;
         for (int e = 0; e < m; ++e)
           if (!candidate[e] || weights[e].weight == 1.0) {
-            sum += s[e];
-            rows += PoseTraits<D>::kDoF;
+            f.sum += s[e];
+            rows += kDoF;
           }
-        const long redundancy =
-            rows - static_cast<long>(PoseTraits<D>::kDoF) * (static_cast<long>(problem.values().size()) - out.fixed);
-        if (redundancy <= 0) return -1.0;
-        variance_factor = sum / static_cast<double>(redundancy);
+        f.redundancy = rows - static_cast<long>(kDoF) * (static_cast<long>(problem.values().size()) - out.fixed);
+        return f;
+      };
+      double variance_factor = 0;
+      auto insertion_limit = [&] {
+        const InlierFit f = inlier_fit();
+        if (f.redundancy <= 0) return -1.0;
+        variance_factor = f.sum / static_cast<double>(f.redundancy);
         return c2 * std::min(1.0, variance_factor);
       };
+      std::vector<double> redundancy;  // the candidate inliers' redundancy numbers, with residual
       auto residuals_now = [&] {
-        return pose_graph_detail::leave_one_out_residuals(problem, weights, candidate,
-                                                          std::max(0.0, insertion_limit()));
+        return pose_graph_detail::leave_one_out_residuals(problem, weights, candidate, std::max(0.0, insertion_limit()),
+                                                          &redundancy);
       };
+      // The studentised form of the test (data snooping: Baarda, "A testing procedure for use in
+      // geodetic networks", 1968; Pope 1976): under the model, d_k / σ̂²_(k) ~ χ²_d for an
+      // inlier, σ̂²_(k) the variance factor of the other candidate inliers (Σ s over their sum of
+      // redundancy numbers: the known inliers, odometry, often fit far tighter than the loop
+      // closures, and would make every loop closure look significant), and the largest over the n
+      // candidate inliers is tested at the family-wise level α = GncOptions::snooping_level
+      // (Bonferroni: the χ²_d quantile at 1 − α/n). Where the information matrices are
+      // conservative (σ̂² < 1), a false loop closure can bend the map for less than the ½ c²
+      // TLS charges for leaving it out: on parking-garage with 10 % false loop closures GNC kept
+      // 37 false edges, and that map has a lower TLS cost than the outlier-free one. The
+      // studentised test is on d_k / min(1, σ̂²_(k)); the edge leaves for good (the TLS descent
+      // does not bring it back) when the re-solved drop of Σ s passes the same test.
+      int n_inliers = 0;
+      for (int e = 0; e < m; ++e) n_inliers += candidate[e] && weights[e].weight == 1.0 ? 1 : 0;
+      const double snooping_limit =
+          chi_square_quantile(std::min(1 - 1e-10, 1 - opt.gnc.snooping_level / std::max(1, n_inliers)), kDoF);
       for (int round = 0; round < opt.gnc.deletion_rounds; ++round) {
         residual = residuals_now();
         current = true;
+        if (residual.empty()) break;
         int k = -1;
-        for (int e = 0; e < static_cast<int>(residual.size()); ++e)
+        for (int e = 0; e < m; ++e)
           if (weights[e].weight == 1.0 && residual[e] > c2 && (k < 0 || residual[e] > residual[k])) k = e;
-        if (k < 0 || !try_change(k, 0.0)) break;  // not lower: back to where the test started, and stop
+        const double tls_before = tls_cost();
+        if (k >= 0 && try_change(k, 0.0, [&] { return tls_cost() < tls_before; })) {
+          current = false;
+          ++out.deletions;
+          tls_descent();
+          continue;
+        }
+        // Not lower (or no such edge): the studentised test, else stop.
+        const InlierFit before = inlier_fit();
+        double candidate_sum = 0, candidate_redundancy = 0;
+        for (int e = 0; e < m; ++e)
+          if (candidate[e] && weights[e].weight == 1.0) {
+            candidate_sum += s[e];
+            candidate_redundancy += redundancy[e];
+          }
+        int j = -1;
+        double largest = 0;
+        for (int e = 0; e < m; ++e) {
+          if (!candidate[e] || weights[e].weight != 1.0 || !(residual[e] > 0)) continue;
+          const double rest = candidate_redundancy - redundancy[e];
+          if (!(rest > 0)) continue;
+          const double others = std::max(0.0, candidate_sum - s[e]) / rest;
+          const double t = residual[e] / std::min(1.0, others);
+          if (t > snooping_limit && t > largest) {
+            largest = t;
+            j = e;
+          }
+        }
+        if (j < 0) break;
+        if (opt.gnc_log) {
+          char line[160];
+          std::snprintf(line, sizeof line,
+                        " deletion test (studentised): edge %d, d = %.4g, d / variance factor = %.4g, limit %.4g\n", j,
+                        residual[j], largest, snooping_limit);
+          *opt.gnc_log << line << std::flush;
+        }
+        const double scale = largest > 0 ? residual[j] / largest : 1.0;  // min(1, σ̂²_(j))
+        const bool kept = try_change(j, 0.0, [&] { return (before.sum - inlier_fit().sum) / scale > snooping_limit; });
+        if (!kept) break;
         current = false;
+        snooped[j] = 1;
         ++out.deletions;
+        ++out.studentised_deletions;
         tls_descent();
       }
       // Insertion test: an outlier rejoins when its insertion residual a_k (twice the rise of the
@@ -631,7 +714,7 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         if (residual.empty()) break;
         int k = -1;
         for (int e = 0; e < m; ++e)
-          if (candidate[e] && weights[e].weight == 0.0 && residual[e] > 0 && residual[e] < limit &&
+          if (candidate[e] && !snooped[e] && weights[e].weight == 0.0 && residual[e] > 0 && residual[e] < limit &&
               (k < 0 || residual[e] < residual[k]))
             k = e;
         if (opt.gnc_log && k >= 0) {
@@ -640,7 +723,8 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
                         residual[k], limit, variance_factor);
           *opt.gnc_log << line << std::flush;
         }
-        if (k < 0 || !try_change(k, 1.0)) break;
+        const double tls_before = tls_cost();
+        if (k < 0 || !try_change(k, 1.0, [&] { return tls_cost() < tls_before; })) break;
         ++out.insertions;
         tls_descent();
       }
