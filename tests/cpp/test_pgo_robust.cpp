@@ -284,6 +284,32 @@ TEST(Gnc, LeaveOneOutResidualsPredictTheCostChangeOfLeavingOutOrPuttingBackAnEdg
     ++checked;
   }
   EXPECT_GT(checked, 5);
+
+  // The redundancy numbers r_k = d − tr(J_k Σ J_kᵀ) of the edges of weight 1 (the known inliers
+  // too) sum to the redundancy of the problem: its residual rows less its free coordinates. A
+  // common scale c on the information multiplies every d_k by c and leaves the r_k as they are.
+  for (int k = 0; k < m; ++k) weights[k].weight = 1.0;
+  std::vector<::ceres::LossFunction*> losses(m, nullptr);
+  for (int k = 0; k < m; ++k)
+    if (candidate[k]) losses[k] = &weights[k];
+  pgo::PoseGraphProblem<3> problem(g, losses);
+  std::vector<double> r, r_scaled;
+  const std::vector<double> d1 = pgo::pose_graph_detail::leave_one_out_residuals(
+      problem, weights, candidate, std::numeric_limits<double>::infinity(), &r);
+  const std::vector<double> scale(m, 4.0);
+  const std::vector<double> d4 = pgo::pose_graph_detail::leave_one_out_residuals(
+      problem, weights, candidate, std::numeric_limits<double>::infinity(), &r_scaled, &scale);
+  ASSERT_EQ(static_cast<int>(r.size()), m);
+  double total = 0;
+  for (int k = 0; k < m; ++k) {
+    EXPECT_GT(r[k], 0.0) << k;
+    EXPECT_LT(r[k], 6.0) << k;
+    EXPECT_NEAR(r_scaled[k], r[k], 1e-9) << k;
+    EXPECT_NEAR(d4[k], 4 * d1[k], 1e-9 * (1 + d1[k])) << k;
+    total += r[k];
+  }
+  const int free_poses = static_cast<int>(g.vertices.size()) - problem.fixed();
+  EXPECT_NEAR(total, 6.0 * (m - free_poses), 1e-6);
 }
 
 TEST(Gnc, AllEdgesCandidatesWhenNoneAreKnownInliers) {

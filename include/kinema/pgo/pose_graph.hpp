@@ -212,16 +212,19 @@ inline void accumulate(SolveSummary& total, const SolveSummary& s) {
 // (the difference is the same block matrix with Σ_ij negated, positive semidefinite too), the
 // diagonal blocks alone give a lower bound on a_k, and when that bound is at least
 // insertion_limit it is what the outlier gets; otherwise a_k is computed exactly, Σ J_kᵀ by
-// solves with the factor. redundancy_numbers, when given, gets each candidate inlier's
-// redundancy number r_k = d − tr(J_k Σ J_kᵀ) (Baarda 1968: its share of the redundancy; they sum
-// to the redundancy of the whole problem over all its edges). An inlier whose removal would leave a pose undetermined
-// (I − J_k Σ J_kᵀ singular) gets 0, as do the edges that are not candidates; a singular JᵀJ gives
-// none at all (an empty vector).
+// solves with the factor. information_scale, when given, multiplies each edge's information (its
+// rows and e_k by the square root): the variance components of the studentised deletion test.
+// redundancy_numbers, when given, gets each edge of weight 1 (known inliers too) its redundancy
+// number r_k = d − tr(J_k Σ J_kᵀ) (Baarda 1968: its share of the redundancy; they sum to the
+// redundancy of the problem), the others 0. An inlier whose removal would leave a pose
+// undetermined (I − J_k Σ J_kᵀ singular) gets 0, as do the edges that are not candidates; a
+// singular JᵀJ gives none at all (an empty vector).
 template <int D>
 std::vector<double> leave_one_out_residuals(PoseGraphProblem<D>& problem, const std::vector<WeightedLoss>& weights,
                                             const std::vector<char>& candidate,
                                             double insertion_limit = std::numeric_limits<double>::infinity(),
-                                            std::vector<double>* redundancy_numbers = nullptr) {
+                                            std::vector<double>* redundancy_numbers = nullptr,
+                                            const std::vector<double>* information_scale = nullptr) {
   constexpr int kDoF = PoseTraits<D>::kDoF;
   using Mat = Eigen::Matrix<double, kDoF, kDoF>;
   using Vec = Eigen::Matrix<double, kDoF, 1>;
@@ -248,13 +251,14 @@ std::vector<double> leave_one_out_residuals(PoseGraphProblem<D>& problem, const 
   for (int k : inactive) problem.set_active(k, false);
   if (!evaluated) return {};
   auto weight_of = [&](int k) { return candidate[k] ? weights[k].weight : 1.0; };
-  // J: the rows of the edges of positive weight, edge k's times √w_k.
+  auto scale_of = [&](int k) { return information_scale ? (*information_scale)[k] : 1.0; };
+  // J: the rows of the edges of positive weight, edge k's times √(w_k · scale_k).
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(crs.values.size());
   for (int k = 0; k < m; ++k) {
     const double w = weight_of(k);
     if (!(w > 0)) continue;
-    const double root = std::sqrt(w);
+    const double root = std::sqrt(w * scale_of(k));
     for (int row = kDoF * k; row < kDoF * (k + 1); ++row)
       for (int p = crs.rows[row]; p < crs.rows[row + 1]; ++p)
         entries.emplace_back(row, crs.cols[p], root * crs.values[p]);
@@ -275,8 +279,10 @@ std::vector<double> leave_one_out_residuals(PoseGraphProblem<D>& problem, const 
     const covariance_detail::SparseInverse inv(H, 1e-14);
     std::vector<int> cols;
     for (int k = 0; k < m; ++k) {
-      const double w = weights.empty() ? 1.0 : weights[k].weight;
-      if (!candidate[k] || (w != 1.0 && w != 0.0)) continue;
+      const double w = weight_of(k);
+      const bool residual_wanted = candidate[k] && (w == 1.0 || w == 0.0);
+      if (!residual_wanted && !(redundancy_numbers && w == 1.0)) continue;
+      const double root = std::sqrt(scale_of(k));
       cols.clear();
       for (int row = kDoF * k; row < kDoF * (k + 1); ++row)
         for (int p = crs.rows[row]; p < crs.rows[row + 1]; ++p) cols.push_back(crs.cols[p]);
@@ -286,14 +292,14 @@ std::vector<double> leave_one_out_residuals(PoseGraphProblem<D>& problem, const 
       Eigen::MatrixXd Jk = Eigen::MatrixXd::Zero(kDoF, nc), S(nc, nc);
       for (int row = 0; row < kDoF; ++row)
         for (int p = crs.rows[kDoF * k + row]; p < crs.rows[kDoF * k + row + 1]; ++p)
-          Jk(row, std::lower_bound(cols.begin(), cols.end(), crs.cols[p]) - cols.begin()) = crs.values[p];
-      const Vec e = Eigen::Map<const Vec>(r.data() + kDoF * k);
+          Jk(row, std::lower_bound(cols.begin(), cols.end(), crs.cols[p]) - cols.begin()) = root * crs.values[p];
+      const Vec e = root * Eigen::Map<const Vec>(r.data() + kDoF * k);
       const bool inlier = w == 1.0;
       if (inlier) {
         for (int a = 0; a < nc; ++a)
           for (int b = 0; b <= a; ++b) S(a, b) = S(b, a) = inv.inverse(cols[a], cols[b]);
         const Mat P = Jk * S * Jk.transpose();
-        out[k] = quadratic(Mat(Mat::Identity() - P), e);
+        if (candidate[k]) out[k] = quadratic(Mat(Mat::Identity() - P), e);
         if (redundancy_numbers) (*redundancy_numbers)[k] = kDoF - P.trace();
         continue;
       }
@@ -629,11 +635,13 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
                                                           &redundancy);
       };
       // The studentised form of the test (data snooping: Baarda, "A testing procedure for use in
-      // geodetic networks", 1968; Pope 1976): under the model, d_k / σ̂²_(k) ~ χ²_d for an
-      // inlier, σ̂²_(k) the variance factor of the other candidate inliers (Σ s over their sum of
-      // redundancy numbers: the known inliers, odometry, often fit far tighter than the loop
-      // closures, and would make every loop closure look significant), and the largest over the n
-      // candidate inliers is tested at the family-wise level α = GncOptions::snooping_level
+      // geodetic networks", 1968; Pope 1976): with the information of the known inliers and of
+      // the loop closures each scaled by its variance component (below; the odometry often fits
+      // far tighter than the loop closures, or the other way round, and one common factor would
+      // make every loop closure look significant), d_k / σ̂²_(k) ~ χ²_d for an inlier under the
+      // model, σ̂²_(k) the variance factor of the other candidate inliers (their Σ s over their
+      // sum of redundancy numbers), and the largest over the n candidate inliers is tested at the
+      // family-wise level α = GncOptions::snooping_level
       // (Bonferroni: the χ²_d quantile at 1 − α/n). Where the information matrices are
       // conservative (σ̂² < 1), a false loop closure can bend the map for less than the ½ c²
       // TLS charges for leaving it out: on parking-garage with 10 % false loop closures GNC kept
@@ -658,22 +666,45 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
           tls_descent();
           continue;
         }
-        // Not lower (or no such edge): the studentised test, else stop.
-        const InlierFit before = inlier_fit();
-        double candidate_sum = 0, candidate_redundancy = 0;
-        for (int e = 0; e < m; ++e)
-          if (candidate[e] && weights[e].weight == 1.0) {
-            candidate_sum += s[e];
-            candidate_redundancy += redundancy[e];
+        // Not lower (or no such edge): the studentised test, else stop. First the variance
+        // components of the two groups, the known inliers and the candidate inliers (Förstner,
+        // "Ein Verfahren zur Schätzung von Varianz- und Kovarianzkomponenten", AVN 1979):
+        // σ̂²_g = Σ_g w_g s / Σ_g r, each group's information scaled by w_g ← w_g / σ̂²_g (never
+        // below its face value, w_g ≥ 1), repeated until the scales settle.
+        std::vector<double> scale(m, 1.0), d = residual, r = redundancy;
+        double w_known = 1, w_loop = 1, loop_sum = 0, loop_redundancy = 0;
+        for (int it = 0; it < 8 && !d.empty(); ++it) {
+          double known_sum = 0, known_redundancy = 0;
+          loop_sum = loop_redundancy = 0;
+          for (int e = 0; e < m; ++e) {
+            if (candidate[e] && weights[e].weight != 1.0) continue;
+            (candidate[e] ? loop_sum : known_sum) += scale[e] * s[e];
+            (candidate[e] ? loop_redundancy : known_redundancy) += r[e];
           }
+          const double next_known = known_redundancy > 0 ? std::max(1.0, w_known * known_redundancy / known_sum) : 1.0;
+          const double next_loop = loop_redundancy > 0 ? std::max(1.0, w_loop * loop_redundancy / loop_sum) : 1.0;
+          if (std::abs(next_known / w_known - 1) < 0.01 && std::abs(next_loop / w_loop - 1) < 0.01) break;
+          w_known = next_known;
+          w_loop = next_loop;
+          for (int e = 0; e < m; ++e) scale[e] = candidate[e] ? w_loop : w_known;
+          d = pose_graph_detail::leave_one_out_residuals(problem, weights, candidate, 0.0, &r, &scale);
+        }
+        if (d.empty()) break;
+        auto scaled_inlier_sum = [&] {
+          double sum = 0;
+          for (int e = 0; e < m; ++e)
+            if (!candidate[e] || weights[e].weight == 1.0) sum += scale[e] * s[e];
+          return sum;
+        };
+        const double sum_before = scaled_inlier_sum();
         int j = -1;
         double largest = 0;
         for (int e = 0; e < m; ++e) {
-          if (!candidate[e] || weights[e].weight != 1.0 || !(residual[e] > 0)) continue;
-          const double rest = candidate_redundancy - redundancy[e];
+          if (!candidate[e] || weights[e].weight != 1.0 || !(d[e] > 0)) continue;
+          const double rest = loop_redundancy - r[e];
           if (!(rest > 0)) continue;
-          const double others = std::max(0.0, candidate_sum - s[e]) / rest;
-          const double t = residual[e] / std::min(1.0, others);
+          const double others = std::max(0.0, loop_sum - scale[e] * s[e]) / rest;  // σ̂²_(k)
+          const double t = d[e] / std::min(1.0, others);
           if (t > snooping_limit && t > largest) {
             largest = t;
             j = e;
@@ -681,14 +712,17 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         }
         if (j < 0) break;
         if (opt.gnc_log) {
-          char line[160];
-          std::snprintf(line, sizeof line,
-                        " deletion test (studentised): edge %d, d = %.4g, d / variance factor = %.4g, limit %.4g\n", j,
-                        residual[j], largest, snooping_limit);
+          char line[256];
+          std::snprintf(
+              line, sizeof line,
+              " deletion test (studentised): edge %d, s = %.4g, d = %.4g, t = %.4g, limit %.4g (information scales: "
+              "known inliers %.4g, loop closures %.4g)\n",
+              j, s[j], residual[j], largest, snooping_limit, w_known, w_loop);
           *opt.gnc_log << line << std::flush;
         }
-        const double scale = largest > 0 ? residual[j] / largest : 1.0;  // min(1, σ̂²_(j))
-        const bool kept = try_change(j, 0.0, [&] { return (before.sum - inlier_fit().sum) / scale > snooping_limit; });
+        const double variance = d[j] / largest;  // min(1, σ̂²_(j))
+        const bool kept =
+            try_change(j, 0.0, [&] { return (sum_before - scaled_inlier_sum()) / variance > snooping_limit; });
         if (!kept) break;
         current = false;
         snooped[j] = 1;
