@@ -39,11 +39,13 @@
 //      a large deletion residual d_k (pose_graph_detail::leave_one_out_residuals: twice the drop of the
 //      least-squares cost when it is left out, to first order); the inlier with the largest d_k,
 //      when d_k > c², leaves, and stays out (followed by the TLS descent again) only if the TLS
-//      cost went down; else its studentised form (data snooping): the inlier with the largest
-//      d_k / min(1, σ̂²_(k)) (σ̂²_(k): the variance factor of the other candidate inliers), when
-//      above the χ²_d quantile at 1 − snooping_level / n, leaves for good if its re-solved drop
-//      passes the same test (where the information matrices are conservative a false edge can
-//      bend the map for less than TLS charges); at most deletion_rounds edges.
+//      cost went down; else its studentised form (data snooping): with the information of the
+//      known inliers and of the loop closures scaled by their variance components, the inlier
+//      with the largest d_k / min(1, σ̂²_(k)) (σ̂²_(k): the variance factor of the other
+//      candidate inliers), when above the χ²_d quantile at 1 − snooping_level / n, leaves for
+//      good if its re-solved drop passes the same test (where the information matrices are
+//      conservative a false edge can bend the map for less than TLS charges); at most
+//      deletion_rounds edges.
 //   7. kinema's addition: insertion test, the mirror of 6. for the outliers. A true edge that GNC
 //      rejected while the map was bent, and that the map, settled without it, no longer fits
 //      (s > c²), can still have a small insertion residual a_k (leave_one_out_residuals: twice
@@ -629,7 +631,7 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         variance_factor = f.sum / static_cast<double>(f.redundancy);
         return c2 * std::min(1.0, variance_factor);
       };
-      std::vector<double> redundancy;  // the candidate inliers' redundancy numbers, with residual
+      std::vector<double> redundancy;  // every inlier's redundancy number, with residual
       auto residuals_now = [&] {
         return pose_graph_detail::leave_one_out_residuals(problem, weights, candidate, std::max(0.0, insertion_limit()),
                                                           &redundancy);
@@ -647,7 +649,8 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
       // TLS charges for leaving it out: on parking-garage with 10 % false loop closures GNC kept
       // 37 false edges, and that map has a lower TLS cost than the outlier-free one. The
       // studentised test is on d_k / min(1, σ̂²_(k)); the edge leaves for good (the TLS descent
-      // does not bring it back) when the re-solved drop of Σ s passes the same test.
+      // does not bring it back) when the re-solved drop of Σ w s (the scaled inliers' sum) passes
+      // the same test.
       int n_inliers = 0;
       for (int e = 0; e < m; ++e) n_inliers += candidate[e] && weights[e].weight == 1.0 ? 1 : 0;
       const double snooping_limit =
@@ -681,8 +684,11 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
             (candidate[e] ? loop_sum : known_sum) += scale[e] * s[e];
             (candidate[e] ? loop_redundancy : known_redundancy) += r[e];
           }
-          const double next_known = known_redundancy > 0 ? std::max(1.0, w_known * known_redundancy / known_sum) : 1.0;
-          const double next_loop = loop_redundancy > 0 ? std::max(1.0, w_loop * loop_redundancy / loop_sum) : 1.0;
+          // (A group that fits exactly, Σ s = 0, or has no redundancy keeps its scale.)
+          const double next_known =
+              known_redundancy > 0 && known_sum > 0 ? std::max(1.0, w_known * known_redundancy / known_sum) : w_known;
+          const double next_loop =
+              loop_redundancy > 0 && loop_sum > 0 ? std::max(1.0, w_loop * loop_redundancy / loop_sum) : w_loop;
           if (std::abs(next_known / w_known - 1) < 0.01 && std::abs(next_loop / w_loop - 1) < 0.01) break;
           w_known = next_known;
           w_loop = next_loop;
@@ -704,6 +710,7 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
           const double rest = loop_redundancy - r[e];
           if (!(rest > 0)) continue;
           const double others = std::max(0.0, loop_sum - scale[e] * s[e]) / rest;  // σ̂²_(k)
+          if (!(others > 0)) continue;
           const double t = d[e] / std::min(1.0, others);
           if (t > snooping_limit && t > largest) {
             largest = t;
