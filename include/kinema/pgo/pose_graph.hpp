@@ -610,15 +610,15 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
       // from the inliers' Σ s and their redundancy (their residual rows less the free
       // coordinates). Negative when the inliers have no redundancy (no test).
       struct InlierFit {
-        double sum = 0;       // Σ s over the inliers (the known inliers among them)
+        double sum = 0;       // Σ w s over the inliers (the known inliers among them), w = scale or 1
         long redundancy = 0;  // their residual rows less the free coordinates
       };
-      auto inlier_fit = [&] {
+      auto inlier_fit = [&](const std::vector<double>* scale = nullptr) {
         InlierFit f;
         long rows = 0;
         for (int e = 0; e < m; ++e)
           if (!candidate[e] || weights[e].weight == 1.0) {
-            f.sum += s[e];
+            f.sum += (scale ? (*scale)[e] : 1.0) * s[e];
             rows += kDoF;
           }
         f.redundancy = rows - static_cast<long>(kDoF) * (static_cast<long>(problem.values().size()) - out.fixed);
@@ -696,13 +696,7 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
           d = pose_graph_detail::leave_one_out_residuals(problem, weights, candidate, 0.0, &r, &scale);
         }
         if (d.empty()) break;
-        auto scaled_inlier_sum = [&] {
-          double sum = 0;
-          for (int e = 0; e < m; ++e)
-            if (!candidate[e] || weights[e].weight == 1.0) sum += scale[e] * s[e];
-          return sum;
-        };
-        const double sum_before = scaled_inlier_sum();
+        const double sum_before = inlier_fit(&scale).sum;
         int j = -1;
         double largest = 0;
         for (int e = 0; e < m; ++e) {
@@ -729,7 +723,7 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         }
         const double variance = d[j] / largest;  // min(1, σ̂²_(j))
         const bool kept =
-            try_change(j, 0.0, [&] { return (sum_before - scaled_inlier_sum()) / variance > snooping_limit; });
+            try_change(j, 0.0, [&] { return (sum_before - inlier_fit(&scale).sum) / variance > snooping_limit; });
         if (!kept) break;
         current = false;
         snooped[j] = 1;
