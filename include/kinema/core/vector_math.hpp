@@ -84,8 +84,11 @@ KINEMA_VM_AVX512 __m512d _ZGVeN8vv_hypot(__m512d, __m512d);
 
 namespace kinema::vector_math {
 
-// Elements per block in the batched conversions: their buffers of a few arrays stay in L1.
-constexpr std::size_t kBlock = 256;
+// Elements per block in the batched conversions: their buffers of a few arrays stay in L1 beside
+// the lines of input and output in flight (10⁶ elements on AVX2: blocks of 64 against 256 took
+// 0.9× as long for the Euler conversions and 0.6× for the rotation vectors, with their output
+// written in place; rotation/rotvec_batch.hpp).
+constexpr std::size_t kBlock = 64;
 
 // ---- the portable reference: std:: per element -------------------------------------------------
 template <class S>

@@ -173,26 +173,50 @@ KINEMA_ALWAYS_INLINE std::array<S, 4> euler_abcd(const EulerAxes& ax, const Eige
   return {qw - sign * qj, qi + qk, qw + sign * qj, qk - qi};
 }
 
+// Whether the middle angle (in [0, π], before the Tait-Bryan shift) is within
+// Constants::gimbal_lock_tolerance of a singular value, 0 or π.
+template <class S>
+KINEMA_ALWAYS_INLINE bool euler_middle_in_gimbal_lock(const S& middle) {
+  const real_t<S> tol = constants<S>::gimbal_lock_tolerance;
+  const bool at_zero = value_of(middle) <= tol, at_pi = value_of(middle) >= pi_v<real_t<S>> - tol;
+  return at_zero | at_pi;  // not ||: no branch in a loop over elements
+}
+
+// The last step of euler_from_half_angles: the middle angle moved to the sequence's range, the
+// first and third wrapped into [−π, π], written in the sequence's order to angles[0..2] (each
+// times scale). The wrap has no branch, so that a loop over elements vectorises
+// (rotation/euler_batch.hpp; a branch there is taken at random on random rotations): x − k·2π
+// with k ∈ {−1, 0, 1} is x + 2π, x − 2π or x − (+0) = x (a zero keeps its sign), exactly.
+template <class S>
+KINEMA_ALWAYS_INLINE void euler_angles_in_order(const EulerAxes& ax, S middle, S first, S third, const S& scale,
+                                                S* angles) {
+  using Real = real_t<S>;
+  const Real pi = pi_v<Real>;
+  if (!ax.proper) middle = S(ax.sign) * (middle - S(pi / 2));  // b = ε (β − π/2)
+  const auto wrap = [pi](const S& x) {
+    const Real turns = Real(value_of(x) > pi) - Real(value_of(x) < -pi);
+    return S(x - S(turns * Real(2 * pi)));
+  };
+  first = wrap(first);
+  third = wrap(third);
+  angles[0] = (ax.intrinsic ? third : first) * scale;
+  angles[1] = middle * scale;
+  angles[2] = (ax.intrinsic ? first : third) * scale;
+}
+
 // Sets *gimbal_lock when the middle angle is within Constants::gimbal_lock_tolerance of its
 // singular value.
 template <class S>
 KINEMA_ALWAYS_INLINE Eigen::Matrix<S, 3, 1> euler_from_half_angles(const EulerAxes& ax, const S& middle_half,
                                                                    const S& half_sum, const S& half_diff,
                                                                    bool* gimbal_lock = nullptr) {
-  using Real = real_t<S>;
-  const Real pi = pi_v<Real>;
-  S middle = S(2) * middle_half;  // in [0, π]
-  const Real tol = constants<S>::gimbal_lock_tolerance;
-  const bool lock_zero = value_of(middle) <= tol;
-  const bool lock_pi = value_of(middle) >= pi - tol;
-  S first, third;
-  if (!lock_zero && !lock_pi) {
-    first = half_sum - half_diff;
-    third = half_sum + half_diff;
-  } else {
+  const S middle = S(2) * middle_half;  // in [0, π]
+  const bool lock = euler_middle_in_gimbal_lock(middle);
+  S first = half_sum - half_diff, third = half_sum + half_diff;
+  if (lock) {
     // Only the sum (lock at 0) or the difference (lock at π) is determined; the caller's third
     // angle is set to 0. For intrinsic sequences the caller's third angle is `first` here.
-    if (lock_zero) {
+    if (value_of(middle) <= constants<S>::gimbal_lock_tolerance) {
       first = ax.intrinsic ? S(0) : S(2) * half_sum;
       third = ax.intrinsic ? S(2) * half_sum : S(0);
     } else {
@@ -200,20 +224,9 @@ KINEMA_ALWAYS_INLINE Eigen::Matrix<S, 3, 1> euler_from_half_angles(const EulerAx
       third = ax.intrinsic ? S(2) * half_diff : S(0);
     }
   }
-  if (!ax.proper) middle = S(ax.sign) * (middle - S(pi / 2));  // b = ε (β − π/2)
-  auto wrap = [pi](S x) {
-    if (value_of(x) < -pi) return x + S(2 * pi);
-    if (value_of(x) > pi) return x - S(2 * pi);
-    return x;
-  };
-  first = wrap(first);
-  third = wrap(third);
   Eigen::Matrix<S, 3, 1> angles;
-  if (ax.intrinsic)
-    angles << third, middle, first;
-  else
-    angles << first, middle, third;
-  if (gimbal_lock) *gimbal_lock = lock_zero || lock_pi;
+  euler_angles_in_order(ax, middle, first, third, S(1), angles.data());
+  if (gimbal_lock) *gimbal_lock = lock;
   return angles;
 }
 

@@ -97,30 +97,44 @@ std::int64_t euler_to_quaternions(const EulerSequence& seq, const S* angles, S s
 template <class S>
 std::int64_t quaternions_to_euler(const EulerSequence& seq, const S* xyzw, S scale, S* angles, std::size_t n,
                                   std::int64_t* first_lock = nullptr) {
-  constexpr std::size_t B = vector_math::kBlock;
   std::int64_t locks = 0, first = -1;
   detail::visit_axes(seq, [&](auto fixed) {
     constexpr EulerAxes ax{decltype(fixed)::order};
-    S abcd[4][B], r[2][B], half[3][B];
-    for (std::size_t b = 0; b < n; b += B) {
-      const std::size_t m = std::min(B, n - b);
-      for (std::size_t e = 0; e < m; ++e) {
-        const S* p = xyzw + 4 * (b + e);
-        const auto v = euler_abcd(ax, Eigen::Quaternion<S>(p[3], p[0], p[1], p[2]));
-        for (int k = 0; k < 4; ++k) abcd[k][e] = v[k];
+    // The last loop is branch-free, hence vectorised (through with_widest_target, as
+    // rotation/rotvec_batch.hpp), for the elements not in gimbal lock, which it counts; the
+    // elements in gimbal lock (rare) are then redone one by one by euler_from_half_angles.
+    vector_math::with_widest_target([&]() KINEMA_LOOP_BODY {
+      KINEMA_FP_CONTRACT_OFF
+      constexpr std::size_t B = vector_math::kBlock;
+      S abcd[4][B], r[2][B], half[3][B];
+      for (std::size_t b = 0; b < n; b += B) {
+        const std::size_t m = std::min(B, n - b);
+        for (std::size_t e = 0; e < m; ++e) {
+          const S* p = xyzw + 4 * (b + e);
+          const auto v = euler_abcd(ax, Eigen::Quaternion<S>(p[3], p[0], p[1], p[2]));
+          for (int k = 0; k < 4; ++k) abcd[k][e] = v[k];
+        }
+        vector_math::hypot(abcd[2], abcd[3], r[0], m);     // hypot(c, d)
+        vector_math::hypot(abcd[0], abcd[1], r[1], m);     // hypot(a, b)
+        vector_math::atan2(r[0], r[1], half[0], m);        // middle / 2
+        vector_math::atan2(abcd[1], abcd[0], half[1], m);  // (first + third) / 2
+        vector_math::atan2(abcd[3], abcd[2], half[2], m);  // (third − first) / 2
+        S* out = angles + 3 * b;
+        std::size_t block_locks = 0;
+        for (std::size_t e = 0; e < m; ++e) {
+          const S middle = S(2) * half[0][e];
+          block_locks += static_cast<std::size_t>(euler_middle_in_gimbal_lock(middle));
+          euler_angles_in_order(ax, middle, half[1][e] - half[2][e], half[1][e] + half[2][e], scale, out + 3 * e);
+        }
+        for (std::size_t e = 0; block_locks > 0 && e < m; ++e) {
+          bool lock = false;
+          const Eigen::Matrix<S, 3, 1> a = euler_from_half_angles(ax, half[0][e], half[1][e], half[2][e], &lock);
+          if (!lock) continue;
+          for (int k = 0; k < 3; ++k) out[3 * e + k] = a(k) * scale;
+          if (locks++ == 0) first = static_cast<std::int64_t>(b + e);
+        }
       }
-      vector_math::hypot(abcd[2], abcd[3], r[0], m);     // hypot(c, d)
-      vector_math::hypot(abcd[0], abcd[1], r[1], m);     // hypot(a, b)
-      vector_math::atan2(r[0], r[1], half[0], m);        // middle / 2
-      vector_math::atan2(abcd[1], abcd[0], half[1], m);  // (first + third) / 2
-      vector_math::atan2(abcd[3], abcd[2], half[2], m);  // (third − first) / 2
-      for (std::size_t e = 0; e < m; ++e) {
-        bool lock = false;
-        const Eigen::Matrix<S, 3, 1> a = euler_from_half_angles(ax, half[0][e], half[1][e], half[2][e], &lock);
-        for (int k = 0; k < 3; ++k) angles[3 * (b + e) + k] = a(k) * scale;
-        if (lock && locks++ == 0) first = static_cast<std::int64_t>(b + e);
-      }
-    }
+    });
   });
   if (first_lock) *first_lock = first;
   return locks;

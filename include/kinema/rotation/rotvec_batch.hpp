@@ -12,7 +12,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 
 #include <Eigen/Core>
@@ -31,9 +30,10 @@ namespace kinema {
 // with the same operations in the same order per element as the scalar kernels, hence the same
 // results. The series branch (tiny angles), rare, is redone per element afterwards where a block
 // has such elements. The rare elements are counted in an integer: a sum in S would be a serial
-// chain of additions (the compiler may not reorder them), one per element. A block's output is
-// interleaved in a buffer in L1 and copied out whole, which measured faster than the same
-// one-double stores straight to the output (10⁶ from_rotvec elements: 8.4 against 9.1 ns each).
+// chain of additions (the compiler may not reorder them), one per element. The last loop of a
+// block writes the interleaved output directly (10⁶ elements, AVX2, blocks of 64: from_rotvec
+// 5.7-6.5 ms and as_rotvec 6.4-6.5 ms, against 10.2-10.5 and 9.7 ms for a block of 256 written
+// to a buffer in L1 and copied out, whose copy waited on the output's cache misses).
 
 // Quaternions of Exp(v_i · scale). Returns the index of the first element with a non-finite
 // component, or −1; the quaternions of elements before it are written, later ones are not.
@@ -44,7 +44,7 @@ std::int64_t rotation_vectors_to_quaternions(const S* v, S scale, S* xyzw, std::
     constexpr std::size_t B = vector_math::kBlock;
     const S tiny2 = S(constants<S>::small_angle) * S(constants<S>::small_angle);
     const S huge = std::numeric_limits<S>::max();
-    S x0[B], x1[B], x2[B], t2[B], t[B], half[B], sh[B], ch[B], ob[4 * B];
+    S x0[B], x1[B], x2[B], t2[B], t[B], half[B], sh[B], ch[B];
     for (std::size_t b = 0; b < n; b += B) {
       std::size_t m = std::min(B, n - b);
       const S* vb = v + 3 * b;
@@ -71,7 +71,7 @@ std::int64_t rotation_vectors_to_quaternions(const S* v, S scale, S* xyzw, std::
           }
       }
       vector_math::sincos(half, sh, ch, m);
-      S* o = ob;
+      S* o = xyzw + 4 * b;
       // Exp = (cos(θ/2), sin(θ/2)/θ · x), quaternion_exp_coefficients' closed form.
       for (std::size_t e = 0; e < m; ++e) {
         const S k = sh[e] / t[e];
@@ -91,7 +91,6 @@ std::int64_t rotation_vectors_to_quaternions(const S* v, S scale, S* xyzw, std::
           o[4 * e + 3] = real;
         }
       }
-      std::memcpy(xyzw + 4 * b, ob, 4 * m * sizeof(S));
       if (bad >= 0) return bad;
     }
     return -1;
@@ -137,7 +136,7 @@ void quaternions_to_rotation_vectors(const S* xyzw, S scale, S* v, std::size_t n
     constexpr std::size_t B = vector_math::kBlock;
     const S small = S(constants<S>::small_angle);
     const S series2 = S(0.25) * small * small;  // quaternion_log_steps' series threshold on ‖v‖²
-    S w[B], x0[B], x1[B], x2[B], n2[B], norm[B], half[B], ob[3 * B];
+    S w[B], x0[B], x1[B], x2[B], n2[B], norm[B], half[B];
     for (std::size_t b = 0; b < n; b += B) {
       const std::size_t m = std::min(B, n - b);
       const S* p = xyzw + 4 * b;
@@ -145,7 +144,7 @@ void quaternions_to_rotation_vectors(const S* xyzw, S scale, S* v, std::size_t n
           scipy_sign_at_pi ? detail::quaternion_log_block_steps<true>(p, m, series2, w, x0, x1, x2, n2, norm)
                            : detail::quaternion_log_block_steps<false>(p, m, series2, w, x0, x1, x2, n2, norm);
       vector_math::atan2(norm, w, half, m);
-      S* o = ob;
+      S* o = v + 3 * b;
       for (std::size_t e = 0; e < m; ++e) {
         const S f = S(2) * half[e] / norm[e];  // QuaternionLogSteps::half_angle_factor
         o[3 * e] = (f * x0[e]) * scale;
@@ -159,7 +158,6 @@ void quaternions_to_rotation_vectors(const S* xyzw, S scale, S* v, std::size_t n
           for (int k = 0; k < 3; ++k) o[3 * e + k] = (f * steps.v(k)) * scale;
         }
       }
-      std::memcpy(v + 3 * b, ob, 3 * m * sizeof(S));
     }
   });
 }
