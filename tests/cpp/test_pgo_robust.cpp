@@ -312,6 +312,74 @@ TEST(Gnc, LeaveOneOutResidualsPredictTheCostChangeOfLeavingOutOrPuttingBackAnEdg
   EXPECT_NEAR(total, 6.0 * (m - free_poses), 1e-6);
 }
 
+TEST(Gnc, StudentisedDeletionTestLeavesOutAFalseLoopClosureThatBendsLooseOdometryCheaply) {
+  // Odometry whose information claims √10 times the standard deviation of its noise (as on
+  // parking-garage, where the odometry is weighted far more loosely than it fits) and loop
+  // closures at face value; one false loop closure between two columns of the sphere (joined by
+  // the loose odometry alone), the true relative pose moved by 0.48 along x. At the outlier-free
+  // optimum it has s far above c², but the map bends to fit it for a deletion residual d below
+  // c²: truncated least squares prefers the bent map, GNC keeps the edge and the TLS form of the
+  // deletion test does not change it. Its studentised form (the odometry's information scaled by
+  // its variance component) finds it. A second, gross false loop closure makes the least-squares
+  // solve of step 1 exceed the threshold (without one the run ends there, before any test).
+  pgo::SphereOptions o;
+  o.rings = 4;
+  o.per_ring = 12;
+  o.radius = 10;
+  auto syn = pgo::make_sphere_graph(o);
+  auto clean = syn.graph;
+  for (auto& e : clean.edges)
+    if (pgo::is_odometry_edge(e)) e.information *= 0.1;
+  auto corrupt = clean;
+  const int i = 5, j = 30;  // ring 0 at longitude 5, ring 2 at longitude 6
+  io::G2oEdge<3> bent;
+  bent.from = i;
+  bent.to = j;
+  Eigen::Matrix<double, 6, 1> offset;
+  offset << 0.48, 0, 0, 0, 0, 0;
+  bent.measurement =
+      pgo::PoseTraits<3>::pose((syn.ground_truth[i].inverse() * syn.ground_truth[j]) * SE3d::exp(offset));
+  bent.information = clean.edges.back().information;
+  const int false_edge = static_cast<int>(corrupt.edges.size());
+  corrupt.edges.push_back(bent);
+  const std::vector<int> gross = add_false_loop_closures(corrupt, 1, o.radius, 7);
+  const std::vector<int> injected{false_edge, gross[0]};
+
+  pgo::optimize_pose_graph(clean, tight());
+  const double c2 = pgo::chi_square_quantile(0.99, 6);
+  {
+    // The premise: far outside the threshold at the outlier-free optimum.
+    auto at_clean = corrupt;
+    at_clean.vertices = clean.vertices;
+    EXPECT_GT(pgo::PoseGraphProblem<3>(at_clean).squared_residual(false_edge), 3 * c2);
+  }
+
+  auto g = corrupt;
+  const auto s = pgo::optimize_pose_graph(g, tight(pgo::RobustKind::kGnc));
+  EXPECT_TRUE(s.converged) << s.termination;
+  EXPECT_EQ(s.outliers, injected);
+  EXPECT_GE(s.studentised_deletions, 1);
+  EXPECT_EQ(s.deletions, s.studentised_deletions);  // the TLS form alone left it in
+  const auto [dt, dr] = max_pose_difference(clean, g);
+  EXPECT_LT(dt, 1e-6);
+  EXPECT_LT(dr, 1e-7);
+  EXPECT_NEAR(s.inlier_cost, pgo::graph_cost(clean), 1e-10 * s.inlier_cost);
+
+  // The control: a snooping level so small that its limit is the largest the test allows
+  // (χ²₆ at 1 − 1e-10), above this edge's studentised residual: the false loop closure stays in,
+  // inside the threshold, and the map stays bent.
+  auto h = corrupt;
+  auto no_snooping = tight(pgo::RobustKind::kGnc);
+  no_snooping.gnc.snooping_level = 1e-300;
+  const auto u = pgo::optimize_pose_graph(h, no_snooping);
+  EXPECT_TRUE(u.converged) << u.termination;
+  EXPECT_EQ(u.outliers, std::vector<int>{gross[0]});
+  EXPECT_EQ(u.studentised_deletions, 0);
+  EXPECT_LE(pgo::PoseGraphProblem<3>(h).squared_residual(false_edge), c2);
+  EXPECT_GT(max_pose_difference(clean, h).first, 0.05);
+  EXPECT_GT(u.inlier_cost, s.inlier_cost);
+}
+
 TEST(Gnc, AllEdgesCandidatesWhenNoneAreKnownInliers) {
   // With known_inliers = none the odometry can be rejected too; on a clean graph nothing is.
   auto g = pgo::make_sphere_graph(small_sphere()).graph;

@@ -126,7 +126,8 @@ struct GncOptions {
   int deletion_rounds = 100;
   // The studentised form of the deletion test: the probability, when every edge left in is an
   // inlier and the information matrices are right up to a common scale, that it leaves one out
-  // (a family-wise level: each edge is tested at snooping_level / n, n the candidate inliers).
+  // (a family-wise level: each edge is tested at snooping_level / n, n the candidate inliers when
+  // the test starts, with the probability 1 − snooping_level / n capped at 1 − 1e-10).
   double snooping_level = 1e-3;
   // Then: outliers put back by the insertion test at most (7. above; 0: no test).
   int insertion_rounds = 20;
@@ -673,10 +674,13 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         // components of the two groups, the known inliers and the candidate inliers (Förstner,
         // "Ein Verfahren zur Schätzung von Varianz- und Kovarianzkomponenten", AVN 1979):
         // σ̂²_g = Σ_g w_g s / Σ_g r, each group's information scaled by w_g ← w_g / σ̂²_g (never
-        // below its face value, w_g ≥ 1), repeated until the scales settle.
+        // below its face value, w_g ≥ 1), repeated until the scales settle or for
+        // kVarianceIterations rounds. The group sums used below are always those of the last
+        // scales and their redundancy numbers (never of the scales before).
+        constexpr int kVarianceIterations = 30;
         std::vector<double> scale(m, 1.0), d = residual, r = redundancy;
         double w_known = 1, w_loop = 1, loop_sum = 0, loop_redundancy = 0;
-        for (int it = 0; it < 8 && !d.empty(); ++it) {
+        for (int it = 0; !d.empty(); ++it) {
           double known_sum = 0, known_redundancy = 0;
           loop_sum = loop_redundancy = 0;
           for (int e = 0; e < m; ++e) {
@@ -684,6 +688,7 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
             (candidate[e] ? loop_sum : known_sum) += scale[e] * s[e];
             (candidate[e] ? loop_redundancy : known_redundancy) += r[e];
           }
+          if (it == kVarianceIterations) break;
           // (A group that fits exactly, Σ s = 0, or has no redundancy keeps its scale.)
           const double next_known =
               known_redundancy > 0 && known_sum > 0 ? std::max(1.0, w_known * known_redundancy / known_sum) : w_known;
