@@ -54,7 +54,7 @@ struct PgoArgs {
   double inlier_probability = 0.99;
   std::string known_inliers = "odometry";
   double gnc_mu_step = 1.4;
-  double gnc_snooping_level = 1e-3;
+  double gnc_snooping_level = pgo::GncOptions{}.snooping_level;
   int gnc_max_iterations = 100;
   bool gnc_least_squares_first = false;
   bool drop_outliers = false;

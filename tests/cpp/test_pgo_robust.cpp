@@ -313,10 +313,10 @@ TEST(Gnc, LeaveOneOutResidualsPredictTheCostChangeOfLeavingOutOrPuttingBackAnEdg
 }
 
 TEST(Gnc, StudentisedDeletionTestLeavesOutAFalseLoopClosureThatBendsLooseOdometryCheaply) {
-  // Odometry whose information claims √10 times the standard deviation of its noise (as on
+  // Odometry whose information claims √20 times the standard deviation of its noise (as on
   // parking-garage, where the odometry is weighted far more loosely than it fits) and loop
   // closures at face value; one false loop closure between two columns of the sphere (joined by
-  // the loose odometry alone), the true relative pose moved by 0.48 along x. At the outlier-free
+  // the loose odometry alone), the true relative pose moved by 0.58 along x. At the outlier-free
   // optimum it has s far above c², but the map bends to fit it for a deletion residual d below
   // c²: truncated least squares prefers the bent map, GNC keeps the edge and the TLS form of the
   // deletion test does not change it. Its studentised form (the odometry's information scaled by
@@ -329,14 +329,14 @@ TEST(Gnc, StudentisedDeletionTestLeavesOutAFalseLoopClosureThatBendsLooseOdometr
   auto syn = pgo::make_sphere_graph(o);
   auto clean = syn.graph;
   for (auto& e : clean.edges)
-    if (pgo::is_odometry_edge(e)) e.information *= 0.1;
+    if (pgo::is_odometry_edge(e)) e.information *= 0.05;
   auto corrupt = clean;
   const int i = 5, j = 30;  // ring 0 at longitude 5, ring 2 at longitude 6
   io::G2oEdge<3> bent;
   bent.from = i;
   bent.to = j;
   Eigen::Matrix<double, 6, 1> offset;
-  offset << 0.48, 0, 0, 0, 0, 0;
+  offset << 0.58, 0, 0, 0, 0, 0;
   bent.measurement =
       pgo::PoseTraits<3>::pose((syn.ground_truth[i].inverse() * syn.ground_truth[j]) * SE3d::exp(offset));
   bent.information = clean.edges.back().information;

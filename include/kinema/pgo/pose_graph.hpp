@@ -127,8 +127,10 @@ struct GncOptions {
   // The studentised form of the deletion test: the probability, when every edge left in is an
   // inlier and the information matrices are right up to a common scale, that it leaves one out
   // (a family-wise level: each edge is tested at snooping_level / n, n the candidate inliers when
-  // the test starts, with the probability 1 − snooping_level / n capped at 1 − 1e-10).
-  double snooping_level = 1e-3;
+  // the test starts, with the probability 1 − snooping_level / n capped at 1 − 1e-10). 1e-5, not
+  // Baarda's 1e-3: real loop closures are heavier-tailed than the Gaussian the level assumes, and
+  // the false edges this test is for sit far above either limit (docs/pose-graph.md, step 6).
+  double snooping_level = 1e-5;
   // Then: outliers put back by the insertion test at most (7. above; 0: no test).
   int insertion_rounds = 20;
   // Last: the inliers solved again from their chordal relaxation (8. above), kept when lower.
