@@ -5,7 +5,7 @@ SHELL    := /bin/bash
 BUILD    ?= build
 JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-APT_PKGS := cmake g++ make ninja-build pkg-config libeigen3-dev libgtest-dev libgmock-dev \
+APT_PKGS := cmake g++ make ninja-build pkg-config libeigen3-dev libgtest-dev libgmock-dev libopenblas0-serial \
             libboost-dev libceres-dev libbenchmark-dev libcli11-dev libspectra-dev \
             clang-14 libclang-rt-14-dev libomp-14-dev clang-format-14
 # Compiler warnings fail the builds of `make` (the Debian compilers it installs build the tree

@@ -6,7 +6,8 @@
 //   kinema pgo [FILE.g2o] [--init chordal|odometry|certified] [--robust none|huber|cauchy|gnc]
 //              [--certify [--certify-tolerance ETA] [--certify-max-rank R]]
 //              [--robust-threshold C] [--inlier-probability P] [--known-inliers odometry|none]
-//              [--gnc-mu-step F] [--gnc-max-iterations N] [--gnc-snooping-level A] [--max-iterations N]
+//              [--gnc-mu-step F] [--gnc-max-iterations N] [--gnc-snooping-level A] [--gnc-deletion-rounds N]
+//              [--gnc-insertion-rounds N] [--max-iterations N]
 //              [--output OUT.g2o [--drop-outliers]] [--covariance COV.txt] [--plot OUT.png] [--threads N]
 //              [--write-initial INIT.g2o] [--json SUMMARY.json] [--rings N] [--per-ring N]
 //              [--sigma-rotation S] [--sigma-translation S]
@@ -55,6 +56,8 @@ struct PgoArgs {
   std::string known_inliers = "odometry";
   double gnc_mu_step = 1.4;
   double gnc_snooping_level = pgo::GncOptions{}.snooping_level;
+  int gnc_deletion_rounds = pgo::GncOptions{}.deletion_rounds;
+  int gnc_insertion_rounds = pgo::GncOptions{}.insertion_rounds;
   int gnc_max_iterations = 100;
   bool gnc_least_squares_first = false;
   bool drop_outliers = false;
@@ -154,6 +157,8 @@ int run(PgoArgs& a, kinema::io::PoseGraph<D> g, const std::string& name, Clock::
   opt.known_inliers = pgo::parse_known_inliers(a.known_inliers);
   opt.gnc.mu_step = a.gnc_mu_step;
   opt.gnc.snooping_level = a.gnc_snooping_level;
+  opt.gnc.deletion_rounds = a.gnc_deletion_rounds;
+  opt.gnc.insertion_rounds = a.gnc_insertion_rounds;
   opt.gnc.max_iterations = a.gnc_max_iterations;
   opt.gnc.least_squares_first = a.gnc_least_squares_first;
   opt.solver.max_iterations = a.max_iterations;
@@ -383,6 +388,14 @@ Command add_pgo(CLI::App& app) {
                   "GNC: family-wise level of the deletion test's studentised form (the chance that it leaves out an "
                   "inlier when the information matrices are right up to a common scale)")
       ->check(CLI::Range(1e-12, 0.5))
+      ->capture_default_str();
+  pgo->add_option("--gnc-deletion-rounds", a.gnc_deletion_rounds,
+                  "GNC: inliers the deletion test may leave out at most, one per round (0: no test)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  pgo->add_option("--gnc-insertion-rounds", a.gnc_insertion_rounds,
+                  "GNC: outliers the insertion test may put back at most, one per round (0: no test)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   pgo->add_option("--gnc-mu-step", a.gnc_mu_step, "GNC: factor of mu per step")
       ->check(CLI::Range(1.0 + 1e-9, 1e9))

@@ -102,6 +102,15 @@ grep -q "outliers                2 of $edges edges: 3->20 (line [0-9]*), 27->9 (
   fail "--robust gnc: summary was: $(cat "$tmp/log9")"
 [ "$(grep -c '^EDGE' "$tmp/inliers.g2o")" = $((edges - 2)) ] || fail "--drop-outliers kept the outliers"
 grep -q '"outliers": \[{"edge": ' "$tmp/gnc.json" || fail "--robust gnc: no outliers in the JSON summary"
+# The deletion and insertion tests' caps: 0 turns each test off (the JSON summary counts none);
+# a negative cap is refused with the option's name.
+"$exe" pgo "$tmp/bad.g2o" --robust gnc --gnc-deletion-rounds 0 --gnc-insertion-rounds 0 --quiet --json "$tmp/gnc0.json" \
+  > "$tmp/log15" 2>&1 || fail "--gnc-deletion-rounds 0: exit status $?: $(cat "$tmp/log15")"
+grep -q '"deletions": 0, "studentised_deletions": 0, "insertions": 0' "$tmp/gnc0.json" ||
+  fail "--gnc-deletion-rounds 0: the JSON summary counts deletions: $(cat "$tmp/gnc0.json")"
+"$exe" pgo "$tmp/bad.g2o" --robust gnc --gnc-deletion-rounds -1 > "$tmp/log16" 2>&1 &&
+  fail "--gnc-deletion-rounds -1 was accepted"
+grep -q "gnc-deletion-rounds" "$tmp/log16" || fail "--gnc-deletion-rounds -1: message was: $(cat "$tmp/log16")"
 "$exe" pgo --robust tukey > "$tmp/log10" 2>&1 && fail "--robust tukey was accepted"
 grep -q "tukey" "$tmp/log10" || fail "bad --robust: message was: $(cat "$tmp/log10")"
 # --certify: a line per staircase level, the verdict, the refinement from the certified start and
