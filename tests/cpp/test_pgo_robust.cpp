@@ -380,6 +380,68 @@ TEST(Gnc, StudentisedDeletionTestLeavesOutAFalseLoopClosureThatBendsLooseOdometr
   EXPECT_GT(u.inlier_cost, s.inlier_cost);
 }
 
+TEST(Gnc, StudentisedDeletionTestKeepsATrueLoopClosureThatTheMapFitsAtFaceValueWithoutIt) {
+  // Loop closures whose information claims 10 times the standard deviation of their noise (as
+  // parking-garage's loop closures fit far tighter than their information says), and one true
+  // loop closure with a heavier-tailed error: its measurement moved by 25 standard deviations of
+  // the noise along x, 2.5 of the deviation its information claims. Its studentised residual
+  // t = d / σ̂² is above the snooping limit (105.6 against 41.1: the loop closures' variance
+  // component is 1/9.8), but without it the map fits it within c² at face value (s = 7.7 against
+  // 16.8): an error its information allows, not a false edge, so it stays in and no true edge is
+  // reported. Before this rule the test left it out (and the map was off). A gross false loop
+  // closure makes step 1 exceed the threshold, so that the tests run at all.
+  pgo::SphereOptions o;
+  o.rings = 4;
+  o.per_ring = 12;
+  o.radius = 10;
+  auto syn = pgo::make_sphere_graph(o);
+  auto clean = syn.graph;
+  int heavy = -1;
+  for (int k = 0; k < static_cast<int>(clean.edges.size()); ++k) {
+    auto& e = clean.edges[k];
+    if (pgo::is_odometry_edge(e)) continue;
+    e.information *= 0.01;
+    if (heavy < 0 && e.from == 5) heavy = k;
+  }
+  ASSERT_GE(heavy, 0);
+  Eigen::Matrix<double, 6, 1> offset;
+  offset << 25 * o.sigma_translation, 0, 0, 0, 0, 0;
+  auto& h = clean.edges[heavy];
+  h.measurement = pgo::PoseTraits<3>::pose(pgo::PoseTraits<3>::group(h.measurement) * SE3d::exp(offset));
+  auto corrupt = clean;
+  const std::vector<int> gross = add_false_loop_closures(corrupt, 1, o.radius, 7);
+
+  pgo::optimize_pose_graph(clean, tight());
+  const double c2 = pgo::chi_square_quantile(0.99, 6);
+  // The premise: inside c² at the optimum with every true edge, and inside it without the edge too.
+  EXPECT_LT(pgo::PoseGraphProblem<3>(clean).squared_residual(heavy), c2);
+  {
+    auto without = clean;
+    without.edges.erase(without.edges.begin() + heavy);
+    pgo::optimize_pose_graph(without, tight());
+    auto at_without = clean;
+    at_without.vertices = without.vertices;
+    EXPECT_LT(pgo::PoseGraphProblem<3>(at_without).squared_residual(heavy), c2);
+  }
+
+  auto g = corrupt;
+  std::ostringstream log;
+  auto opt = tight(pgo::RobustKind::kGnc);
+  opt.gnc_log = &log;
+  const auto s = pgo::optimize_pose_graph(g, opt);
+  EXPECT_TRUE(s.converged) << s.termination;
+  EXPECT_EQ(s.outliers, gross);
+  EXPECT_EQ(s.studentised_deletions, 0);
+  // The studentised test did flag it (t above its limit), and kept it.
+  EXPECT_NE(log.str().find("deletion test (studentised): edge " + std::to_string(heavy) + ","), std::string::npos)
+      << log.str();
+  EXPECT_NE(log.str().find("kept: without it the map fits edge " + std::to_string(heavy) + " "), std::string::npos)
+      << log.str();
+  const auto [dt, dr] = max_pose_difference(clean, g);
+  EXPECT_LT(dt, 1e-6);
+  EXPECT_LT(dr, 1e-7);
+}
+
 TEST(Gnc, AllEdgesCandidatesWhenNoneAreKnownInliers) {
   // With known_inliers = none the odometry can be rejected too; on a clean graph nothing is.
   auto g = pgo::make_sphere_graph(small_sphere()).graph;

@@ -44,8 +44,9 @@
 //      with the largest d_k / min(1, σ̂²_(k)) (σ̂²_(k): the variance factor of the other
 //      candidate inliers), when above the χ²_d quantile at 1 − snooping_level / n, leaves for
 //      good if its re-solved drop passes the same test (where the information matrices are
-//      conservative a false edge can bend the map for less than TLS charges); at most
-//      deletion_rounds edges.
+//      conservative a false edge can bend the map for less than TLS charges) and the re-solved
+//      map no longer fits it within c² at face value (else it stays in, and is not tested again:
+//      a true edge with a heavy-tailed error); at most deletion_rounds rounds, one edge each.
 //   7. kinema's addition: insertion test, the mirror of 6. for the outliers. A true edge that GNC
 //      rejected while the map was bent, and that the map, settled without it, no longer fits
 //      (s > c²), can still have a small insertion residual a_k (leave_one_out_residuals: twice
@@ -122,8 +123,11 @@ struct GncOptions {
   bool least_squares_first = false;
   // After the rounded solve (4. above): rounds of TLS descent at most (5. above).
   int polish_rounds = 10;
-  // After the TLS descent: inliers left out by the deletion test at most (6. above; 0: no test).
-  int deletion_rounds = 100;
+  // After the TLS descent: rounds of the deletion test at most (6. above; 0: no test). Each round
+  // tries one edge: it leaves, or stays in and is not tried again. A safety net, not a tuning
+  // knob: on parking-garage with 50 % false loop closures the test ends by itself after 107
+  // edges left out and 53 kept in, and a cap of 100 had stopped it with 7 false edges still in.
+  int deletion_rounds = 500;
   // The studentised form of the deletion test: the probability, when every edge left in is an
   // inlier and the information matrices are right up to a common scale, that it leaves one out
   // (a family-wise level: each edge is tested at snooping_level / n, n the candidate inliers when
@@ -658,6 +662,7 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
       for (int e = 0; e < m; ++e) n_inliers += candidate[e] && weights[e].weight == 1.0 ? 1 : 0;
       const double snooping_limit =
           chi_square_quantile(std::min(1 - 1e-10, 1 - opt.gnc.snooping_level / std::max(1, n_inliers)), kDoF);
+      std::vector<char> fits_at_face_value(m, 0);  // kept in by the studentised test (below)
       for (int round = 0; round < opt.gnc.deletion_rounds; ++round) {
         residual = residuals_now();
         current = true;
@@ -707,7 +712,7 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         int j = -1;
         double largest = 0;
         for (int e = 0; e < m; ++e) {
-          if (!candidate[e] || weights[e].weight != 1.0 || !(d[e] > 0)) continue;
+          if (!candidate[e] || weights[e].weight != 1.0 || fits_at_face_value[e] || !(d[e] > 0)) continue;
           const double rest = loop_redundancy - r[e];
           if (!(rest > 0)) continue;
           const double others = std::max(0.0, loop_sum - scale[e] * s[e]) / rest;  // σ̂²_(k)
@@ -729,8 +734,28 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
           *opt.gnc_log << line << std::flush;
         }
         const double variance = d[j] / largest;  // min(1, σ̂²_(j))
-        const bool kept =
-            try_change(j, 0.0, [&] { return (sum_before - inlier_fit(&scale).sum) / variance > snooping_limit; });
+        // Left out for good only if the settled map no longer fits the edge at face value either
+        // (s > c², an outlier to TLS too). A true edge between distant poses, where the other
+        // inliers' residuals are smaller than their information says and heavy-tailed, can have
+        // a large t and still be fitted within c² once it is out: it stays in, and is not tested
+        // again (a false edge that bent the map is far outside c² once the map is free of it).
+        bool fits = false;
+        double s_without = 0;
+        const bool kept = try_change(j, 0.0, [&] {
+          s_without = s[j];
+          fits = !(s_without > c2);
+          return !fits && (sum_before - inlier_fit(&scale).sum) / variance > snooping_limit;
+        });
+        if (fits) {
+          fits_at_face_value[j] = 1;
+          if (opt.gnc_log) {
+            char line[160];
+            std::snprintf(line, sizeof line, "   kept: without it the map fits edge %d within c^2 (s = %.4g)\n", j,
+                          s_without);
+            *opt.gnc_log << line << std::flush;
+          }
+          continue;
+        }
         if (!kept) break;
         current = false;
         snooped[j] = 1;
