@@ -57,6 +57,13 @@ pgo::SphereOptions small_sphere() {
   o.radius = 10;
   return o;
 }
+// A smaller one, 4 rings of 12 poses, for the studentised deletion tests.
+pgo::SphereOptions four_ring_sphere() {
+  pgo::SphereOptions o = small_sphere();
+  o.rings = 4;
+  o.per_ring = 12;
+  return o;
+}
 
 // Largest |Δt| and rotation angle between the poses of two graphs with the same vertices.
 template <int D>
@@ -322,10 +329,7 @@ TEST(Gnc, StudentisedDeletionTestLeavesOutAFalseLoopClosureThatBendsLooseOdometr
   // deletion test does not change it. Its studentised form (the odometry's information scaled by
   // its variance component) finds it. A second, gross false loop closure makes the least-squares
   // solve of step 1 exceed the threshold (without one the run ends there, before any test).
-  pgo::SphereOptions o;
-  o.rings = 4;
-  o.per_ring = 12;
-  o.radius = 10;
+  const pgo::SphereOptions o = four_ring_sphere();
   auto syn = pgo::make_sphere_graph(o);
   auto clean = syn.graph;
   for (auto& e : clean.edges)
@@ -390,10 +394,7 @@ TEST(Gnc, StudentisedDeletionTestKeepsATrueLoopClosureThatTheMapFitsAtFaceValueW
   // 16.8): an error its information allows, not a false edge, so it stays in and no true edge is
   // reported. Before this rule the test left it out (and the map was off). A gross false loop
   // closure makes step 1 exceed the threshold, so that the tests run at all.
-  pgo::SphereOptions o;
-  o.rings = 4;
-  o.per_ring = 12;
-  o.radius = 10;
+  const pgo::SphereOptions o = four_ring_sphere();
   auto syn = pgo::make_sphere_graph(o);
   auto clean = syn.graph;
   int heavy = -1;
