@@ -390,7 +390,7 @@ Command add_pgo(CLI::App& app) {
       ->check(CLI::Range(1e-12, 0.5))
       ->capture_default_str();
   pgo->add_option("--gnc-deletion-rounds", a.gnc_deletion_rounds,
-                  "GNC: rounds of the deletion test at most, each trying one edge (0: no test)")
+                  "GNC: inliers the deletion test may leave out at most, one per round (0: no test)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   pgo->add_option("--gnc-insertion-rounds", a.gnc_insertion_rounds,

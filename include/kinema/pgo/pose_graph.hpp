@@ -46,7 +46,7 @@
 //      good if its re-solved drop passes the same test (where the information matrices are
 //      conservative a false edge can bend the map for less than TLS charges) and the re-solved
 //      map no longer fits it within c² at face value (else it stays in, and is not tested again:
-//      a true edge with a heavy-tailed error); at most deletion_rounds rounds, one edge each.
+//      a true edge with a heavy-tailed error); at most deletion_rounds edges.
 //   7. kinema's addition: insertion test, the mirror of 6. for the outliers. A true edge that GNC
 //      rejected while the map was bent, and that the map, settled without it, no longer fits
 //      (s > c²), can still have a small insertion residual a_k (leave_one_out_residuals: twice
@@ -123,10 +123,10 @@ struct GncOptions {
   bool least_squares_first = false;
   // After the rounded solve (4. above): rounds of TLS descent at most (5. above).
   int polish_rounds = 10;
-  // After the TLS descent: rounds of the deletion test at most (6. above; 0: no test). Each round
-  // tries one edge: it leaves, or stays in and is not tried again. A safety net, not a tuning
-  // knob: on parking-garage with 50 % false loop closures the test ends by itself after 107
-  // edges left out and 53 kept in, and a cap of 100 had stopped it with 7 false edges still in.
+  // After the TLS descent: inliers left out by the deletion test at most (6. above; 0: no test).
+  // A safety net, not a tuning knob: on parking-garage with 50 % false loop closures the test
+  // ends by itself after 107 edges left out, and a cap of 100 had stopped it with 7 false edges
+  // still in.
   int deletion_rounds = 500;
   // The studentised form of the deletion test: the probability, when every edge left in is an
   // inlier and the information matrices are right up to a common scale, that it leaves one out
@@ -709,44 +709,49 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
         }
         if (d.empty()) break;
         const double sum_before = inlier_fit(&scale).sum;
+        // The flagged edges in decreasing t. One is left out for good only if the settled map no
+        // longer fits it at face value either (s > c², an outlier to TLS too). A true edge between
+        // distant poses, where the other inliers' residuals are smaller than their information
+        // says and heavy-tailed, can have a large t and still be fitted within c² once it is out:
+        // it stays in, is not tested again, and the next flagged edge is tried (the estimate is
+        // restored exactly, so the scales, d and t above still hold). A false edge that bent the
+        // map is far outside c² once the map is free of it.
         int j = -1;
-        double largest = 0;
-        for (int e = 0; e < m; ++e) {
-          if (!candidate[e] || weights[e].weight != 1.0 || fits_at_face_value[e] || !(d[e] > 0)) continue;
-          const double rest = loop_redundancy - r[e];
-          if (!(rest > 0)) continue;
-          const double others = std::max(0.0, loop_sum - scale[e] * s[e]) / rest;  // σ̂²_(k)
-          if (!(others > 0)) continue;
-          const double t = d[e] / std::min(1.0, others);
-          if (t > snooping_limit && t > largest) {
-            largest = t;
-            j = e;
+        bool kept = false;
+        for (;;) {
+          j = -1;
+          double largest = 0;
+          for (int e = 0; e < m; ++e) {
+            if (!candidate[e] || weights[e].weight != 1.0 || fits_at_face_value[e] || !(d[e] > 0)) continue;
+            const double rest = loop_redundancy - r[e];
+            if (!(rest > 0)) continue;
+            const double others = std::max(0.0, loop_sum - scale[e] * s[e]) / rest;  // σ̂²_(k)
+            if (!(others > 0)) continue;
+            const double t = d[e] / std::min(1.0, others);
+            if (t > snooping_limit && t > largest) {
+              largest = t;
+              j = e;
+            }
           }
-        }
-        if (j < 0) break;
-        if (opt.gnc_log) {
-          char line[256];
-          std::snprintf(
-              line, sizeof line,
-              " deletion test (studentised): edge %d, s = %.4g, d = %.4g, t = %.4g, limit %.4g (information scales: "
-              "known inliers %.4g, loop closures %.4g)\n",
-              j, s[j], residual[j], largest, snooping_limit, w_known, w_loop);
-          *opt.gnc_log << line << std::flush;
-        }
-        const double variance = d[j] / largest;  // min(1, σ̂²_(j))
-        // Left out for good only if the settled map no longer fits the edge at face value either
-        // (s > c², an outlier to TLS too). A true edge between distant poses, where the other
-        // inliers' residuals are smaller than their information says and heavy-tailed, can have
-        // a large t and still be fitted within c² once it is out: it stays in, and is not tested
-        // again (a false edge that bent the map is far outside c² once the map is free of it).
-        bool fits = false;
-        double s_without = 0;
-        const bool kept = try_change(j, 0.0, [&] {
-          s_without = s[j];
-          fits = !(s_without > c2);
-          return !fits && (sum_before - inlier_fit(&scale).sum) / variance > snooping_limit;
-        });
-        if (fits) {
+          if (j < 0) break;
+          if (opt.gnc_log) {
+            char line[256];
+            std::snprintf(
+                line, sizeof line,
+                " deletion test (studentised): edge %d, s = %.4g, d = %.4g, t = %.4g, limit %.4g (information scales: "
+                "known inliers %.4g, loop closures %.4g)\n",
+                j, s[j], residual[j], largest, snooping_limit, w_known, w_loop);
+            *opt.gnc_log << line << std::flush;
+          }
+          const double variance = d[j] / largest;  // min(1, σ̂²_(j))
+          bool fits = false;
+          double s_without = 0;
+          kept = try_change(j, 0.0, [&] {
+            s_without = s[j];
+            fits = !(s_without > c2);
+            return !fits && (sum_before - inlier_fit(&scale).sum) / variance > snooping_limit;
+          });
+          if (!fits) break;
           fits_at_face_value[j] = 1;
           if (opt.gnc_log) {
             char line[160];
@@ -754,9 +759,8 @@ PoseGraphSummary optimize_pose_graph(io::PoseGraph<D>& g, const PoseGraphOptions
                           s_without);
             *opt.gnc_log << line << std::flush;
           }
-          continue;
         }
-        if (!kept) break;
+        if (j < 0 || !kept) break;
         current = false;
         snooped[j] = 1;
         ++out.deletions;
