@@ -121,15 +121,10 @@ if(KINEMA_HAVE_GLIBC_LIBMVEC)
   kinema_add_test(test_batch_conversions_libmvec test_batch_conversions.cpp)
   target_compile_options(test_batch_conversions_libmvec PRIVATE ${kinema_batch_options})
   kinema_use_libmvec(test_batch_conversions_libmvec)
-  # Clang uses libmvec only when optimising (core/vector_math.hpp): -O1 in its unoptimised builds
-  # (the sanitizer build), so that this test runs the libmvec code there too.
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    target_compile_options(test_batch_conversions_libmvec PRIVATE $<$<CONFIG:Asan,Debug>:-O1>)
-  endif()
   # Again with the AVX2 routines (the default is the widest the CPU has, AVX-512 on some).
   kinema_discover_tests(test_batch_conversions_libmvec TEST_SUFFIX .avx2 PROPERTIES ENVIRONMENT KINEMA_VECTOR_MATH=avx2)
 else()
-  kinema_skip_test(test_batch_conversions_libmvec "glibc's libmvec with atan2/hypot (x86-64, glibc 2.35+) not found")
+  kinema_skip_test(test_batch_conversions_libmvec "${KINEMA_LIBMVEC_MISSING}")
 endif()
 kinema_add_test(test_quaternion test_quaternion.cpp)
 # The generic group suite (group_suite.hpp), one file per group so that they compile in parallel

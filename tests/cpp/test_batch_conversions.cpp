@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -194,27 +195,63 @@ TEST(RotvecBatch, FromRotvecEqualsTheScalarExpAtSpecialAndRandomAngles) {
   }
 }
 
-TEST(RotvecBatch, AsRotvecEqualsTheScalarLogIncludingThetaPiAndNegativeW) {
-  const std::size_t n = 2000;
-  const auto v = test_rotation_vectors(n, 8);
-  std::vector<double> q(4 * n), back(3 * n);
+// Unit quaternions of test_rotation_vectors, every third of the other sign, and θ = π exactly
+// (w = 0) with a negative first component at element 7 (where the sign rule decides the axis).
+std::vector<double> test_log_quaternions(std::size_t n, unsigned seed) {
+  const auto v = test_rotation_vectors(n, seed);
+  std::vector<double> q(4 * n);
   rotation_vectors_to_quaternions(v.data(), 1.0, q.data(), n);
   for (std::size_t i = 1; i < n; i += 3)  // the other sign of the same rotation
     for (int k = 0; k < 4; ++k) q[4 * i + k] = -q[4 * i + k];
-  // θ = π exactly (w = 0), with a negative first component: the sign rule decides the axis.
   const double pi_q[4] = {-0.6, 0.8, 0.0, 0.0};
-  for (int k = 0; k < 4; ++k) q[4 * 7 + k] = pi_q[k];
-  for (bool scipy : {false, true}) {
-    quaternions_to_rotation_vectors(q.data(), 1.0, back.data(), n, scipy);
-    for (std::size_t i = 0; i < n; ++i) {
-      Eigen::Vector4d c(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
-      if (scipy && c(3) == 0 && c(0) < 0) c = -c;
-      const Eigen::Vector3d ref = SO3d::from_storage_unchecked(c).log();
-      for (int k = 0; k < 3; ++k) ASSERT_NEAR(back[3 * i + k], ref(k), kAngleTol) << "i=" << i << " scipy=" << scipy;
+  if (n > 7)
+    for (int k = 0; k < 4; ++k) q[4 * 7 + k] = pi_q[k];
+  return q;
+}
+
+TEST(RotvecBatch, AsRotvecEqualsTheScalarLogIncludingThetaPiAndNegativeW) {
+  // Sizes on either side of the AVX2 kernel's groups of four and its pipeline of three groups
+  // (rotation/detail/quaternion_log_avx2.hpp), with series elements (θ = 0, 1e-300, 1e-12) among them.
+  for (std::size_t n : {1u, 2u, 3u, 4u, 5u, 8u, 11u, 12u, 13u, 14u, 16u, 17u, 63u, 2000u}) {
+    const auto q = test_log_quaternions(n, 8 + n);
+    std::vector<double> back(3 * n);
+    for (bool scipy : {false, true}) {
+      quaternions_to_rotation_vectors(q.data(), 1.0, back.data(), n, scipy);
+      for (std::size_t i = 0; i < n; ++i) {
+        Eigen::Vector4d c(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3]);
+        if (scipy && c(3) == 0 && c(0) < 0) c = -c;
+        const Eigen::Vector3d ref = SO3d::from_storage_unchecked(c).log();
+        for (int k = 0; k < 3; ++k)
+          ASSERT_NEAR(back[3 * i + k], ref(k), kAngleTol) << "n=" << n << " i=" << i << " scipy=" << scipy;
+      }
+      if (n > 7) {
+        EXPECT_EQ(back[3 * 7] > 0, scipy) << "the axis at θ = π follows the sign rule only when asked";
+      }
     }
-    EXPECT_EQ(back[3 * 7] > 0, scipy) << "the axis at θ = π follows the sign rule only when asked";
   }
 }
+
+#ifdef KINEMA_HAVE_LIBMVEC
+TEST(RotvecBatch, TheAvx2KernelOfAsRotvecEqualsTheBlockLoopsBitForBit) {
+  // Where the widest instruction set is AVX2, quaternions_to_rotation_vectors runs the pipelined
+  // kernel; it must give the block loops' results exactly, at every size and place.
+  if (std::string(vector_math::implementation()) != "avx2") GTEST_SKIP() << "the CPU does not run the AVX2 routines";
+  for (std::size_t n : {1u, 3u, 4u, 7u, 12u, 13u, 15u, 16u, 25u, 2001u}) {
+    const auto q = test_log_quaternions(n, 40 + n);
+    for (bool scipy : {false, true}) {
+      for (double scale : {1.0, 180 / M_PI}) {
+        std::vector<double> fast(3 * n + 1, -7.0), blocks(3 * n + 1, -7.0);
+        quaternions_to_rotation_vectors(q.data(), scale, fast.data(), n, scipy);
+        detail::quaternions_to_rotation_vectors_blocks(q.data(), scale, blocks.data(), n, scipy);
+        for (std::size_t i = 0; i < 3 * n; ++i)
+          ASSERT_EQ(std::memcmp(&fast[i], &blocks[i], sizeof(double)), 0)
+              << "n=" << n << " i=" << i << " scipy=" << scipy << ": " << fast[i] << " vs " << blocks[i];
+        EXPECT_EQ(fast[3 * n], -7.0) << "nothing is written past the last vector";
+      }
+    }
+  }
+}
+#endif
 
 TEST(RotvecBatch, TheFirstNonFiniteVectorIsReportedAndScaleApplies) {
   const std::size_t n = 300;

@@ -2,8 +2,8 @@
 // rotation/rotvec_batch.hpp), and the run-time choice of instruction set for their block loops.
 //
 // By default these loop over std::sin, std::cos, std::atan2 and std::hypot, so results equal the
-// scalar core's. Compiled with KINEMA_USE_LIBMVEC (x86-64 with glibc ≥ 2.35; link with -lmvec)
-// the double versions call glibc's vector math library instead, 8 lanes on CPUs with AVX-512F and
+// scalar core's. Compiled by GCC with KINEMA_USE_LIBMVEC (x86-64 with glibc ≥ 2.35; link with
+// -lmvec) the double versions call glibc's vector math library instead, 8 lanes on CPUs with AVX-512F and
 // 4 with AVX2 (chosen once at run time; KINEMA_VECTOR_MATH=scalar in the environment keeps the
 // std:: loops), which is 5–8× faster per element. glibc documents those
 // routines to within 4 ulp (glibc manual, "Known Maximum Errors in Math Functions"; measured here
@@ -32,11 +32,12 @@
 #include <string_view>
 #endif
 
-// Not with Clang without optimisation: Clang 14 at -O0 passes the __m256d/__m512d arguments of a
-// call from a target("avx2")/("avx512f") function in memory, where libmvec reads registers
-// (atan2(y, x) came out as atan2(x, y)); from -O1 on it passes them in registers.
-#if defined(KINEMA_USE_LIBMVEC) && defined(KINEMA_HAVE_TARGET_DISPATCH) && defined(__GLIBC__) && \
-    !(defined(__clang__) && !defined(__OPTIMIZE__))
+// Not with Clang: Clang 14 passes the __m256d/__m512d arguments of a call in memory (on the
+// stack) in a translation unit compiled for baseline x86-64, even from a target("avx2") or
+// ("avx512f") function, where libmvec reads them from registers: atan2(y, x) came out as
+// atan2(y, 0) (disassembly at -O1). A call right after its arguments were loaded into the first
+// registers can still come out right, which hid this.
+#if defined(KINEMA_USE_LIBMVEC) && defined(KINEMA_HAVE_TARGET_DISPATCH) && defined(__GLIBC__) && !defined(__clang__)
 #define KINEMA_HAVE_LIBMVEC 1
 #include <immintrin.h>
 

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -21,6 +22,7 @@
 #include "kinema/core/series.hpp"
 #include "kinema/core/vector_math.hpp"
 #include "kinema/rotation/detail/quaternion_exp_log.hpp"
+#include "kinema/rotation/detail/quaternion_log_avx2.hpp"
 
 namespace kinema {
 
@@ -124,13 +126,10 @@ KINEMA_LOOP_BODY inline std::size_t quaternion_log_block_steps(const S* p, std::
   }
   return series;
 }
-}  // namespace detail
 
-// Log(q_i) · scale of the quaternions (unit, as SO3 stores them). With scipy_sign_at_pi, a
-// quaternion with w = 0 exactly (θ = π, where ±v give the same rotation) is first made canonical
-// as SciPy's as_rotvec does: the first non-zero of (x, y, z) positive.
+// quaternions_to_rotation_vectors in the block loops (every instruction set and scalar type).
 template <class S>
-void quaternions_to_rotation_vectors(const S* xyzw, S scale, S* v, std::size_t n, bool scipy_sign_at_pi = false) {
+void quaternions_to_rotation_vectors_blocks(const S* xyzw, S scale, S* v, std::size_t n, bool scipy_sign_at_pi) {
   vector_math::with_widest_target([&]() KINEMA_LOOP_BODY {
     KINEMA_FP_CONTRACT_OFF
     constexpr std::size_t B = vector_math::kBlock;
@@ -160,6 +159,34 @@ void quaternions_to_rotation_vectors(const S* xyzw, S scale, S* v, std::size_t n
       }
     }
   });
+}
+}  // namespace detail
+
+// Log(q_i) · scale of the quaternions (unit, as SO3 stores them). With scipy_sign_at_pi, a
+// quaternion with w = 0 exactly (θ = π, where ±v give the same rotation) is first made canonical
+// as SciPy's as_rotvec does: the first non-zero of (x, y, z) positive. In double with glibc's
+// vector math on a CPU whose widest instruction set is AVX2, the kernel of
+// rotation/detail/quaternion_log_avx2.hpp runs (the same results); elsewhere the block loops.
+template <class S>
+void quaternions_to_rotation_vectors(const S* xyzw, S scale, S* v, std::size_t n, bool scipy_sign_at_pi = false) {
+#ifdef KINEMA_HAVE_LIBMVEC
+  if constexpr (std::is_same_v<S, double>) {
+    if (vector_math::detail::isa() == vector_math::detail::Isa::avx2) {
+      const S small = S(constants<S>::small_angle);
+      const S series2 = S(0.25) * small * small;  // the block loops' threshold
+      // An element below the threshold takes the block loops' series, alone.
+      const auto series_element = [&](std::size_t i) {
+        detail::quaternions_to_rotation_vectors_blocks(xyzw + 4 * i, scale, v + 3 * i, 1, scipy_sign_at_pi);
+      };
+      if (scipy_sign_at_pi)
+        detail::quaternions_to_rotation_vectors_avx2<true>(xyzw, scale, v, n, series2, series_element);
+      else
+        detail::quaternions_to_rotation_vectors_avx2<false>(xyzw, scale, v, n, series2, series_element);
+      return;
+    }
+  }
+#endif
+  detail::quaternions_to_rotation_vectors_blocks(xyzw, scale, v, n, scipy_sign_at_pi);
 }
 
 }  // namespace kinema
