@@ -133,8 +133,7 @@ void quaternions_to_rotation_vectors_blocks(const S* xyzw, S scale, S* v, std::s
   vector_math::with_widest_target([&]() KINEMA_LOOP_BODY {
     KINEMA_FP_CONTRACT_OFF
     constexpr std::size_t B = vector_math::kBlock;
-    const S small = S(constants<S>::small_angle);
-    const S series2 = S(0.25) * small * small;  // quaternion_log_steps' series threshold on ‖v‖²
+    const S series2 = detail::quaternion_log_series_limit<S>();  // quaternion_log_steps' threshold on ‖v‖²
     S w[B], x0[B], x1[B], x2[B], n2[B], norm[B], half[B];
     for (std::size_t b = 0; b < n; b += B) {
       const std::size_t m = std::min(B, n - b);
@@ -172,8 +171,7 @@ void quaternions_to_rotation_vectors(const S* xyzw, S scale, S* v, std::size_t n
 #ifdef KINEMA_HAVE_LIBMVEC
   if constexpr (std::is_same_v<S, double>) {
     if (vector_math::detail::isa() == vector_math::detail::Isa::avx2) {
-      const S small = S(constants<S>::small_angle);
-      const S series2 = S(0.25) * small * small;  // the block loops' threshold
+      const S series2 = detail::quaternion_log_series_limit<S>();
       // An element below the threshold takes the block loops' series, alone.
       const auto series_element = [&](std::size_t i) {
         detail::quaternions_to_rotation_vectors_blocks(xyzw + 4 * i, scale, v + 3 * i, 1, scipy_sign_at_pi);

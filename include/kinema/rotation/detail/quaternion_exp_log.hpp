@@ -62,6 +62,13 @@ struct QuaternionLogSteps {
   Vector3 from_half_angle(const S& half) const { return half_angle_factor(half) * v; }
 };
 
+// The series threshold of Log on ‖v‖² (‖v‖ = sin(θ/2) ≈ θ/2 below small_angle), for the real type R.
+template <class R>
+inline R quaternion_log_series_limit() {
+  const R small = constants<R>::small_angle;
+  return R(0.25) * small * small;
+}
+
 template <class S>
 inline QuaternionLogSteps<S> quaternion_log_steps(const Eigen::Quaternion<S>& q) {
   using std::sqrt;
@@ -71,8 +78,7 @@ inline QuaternionLogSteps<S> quaternion_log_steps(const Eigen::Quaternion<S>& q)
     p.v = -p.v;
   }
   p.n2 = p.v.squaredNorm();
-  const real_t<S> small = constants<S>::small_angle;
-  p.series = value_of(p.n2) < real_t<S>(0.25) * small * small;
+  p.series = value_of(p.n2) < quaternion_log_series_limit<real_t<S>>();
   if (!p.series) p.n = sqrt(p.n2);
   return p;
 }
