@@ -22,9 +22,9 @@
 #ifdef KINEMA_HAVE_LIBMVEC
 #include <immintrin.h>
 
-// AVX2, with no product fused into a sum (GCC contracts vector expressions too, also where the
-// translation unit is compiled for FMA; KINEMA_HAVE_LIBMVEC is GCC's only, core/vector_math.hpp).
-#define KINEMA_LOG_AVX2 __attribute__((target("avx2"), optimize("fp-contract=off")))
+// The functions below are compiled as the block loops' AVX2 target (KINEMA_TARGET_AVX2 of
+// core/vector_math.hpp): AVX2 with no product fused into a sum, also where the translation unit
+// is compiled for FMA (KINEMA_HAVE_LIBMVEC is GCC's only).
 
 namespace kinema::detail {
 
@@ -36,16 +36,16 @@ struct QuaternionLogGroup4 {
   int series;
 };
 
-KINEMA_LOG_AVX2 inline __attribute__((always_inline)) __m256d negative4(__m256d a) {
+KINEMA_TARGET_AVX2 inline __attribute__((always_inline)) __m256d negative4(__m256d a) {
   return _mm256_cmp_pd(a, _mm256_setzero_pd(), _CMP_LT_OQ);
 }
-KINEMA_LOG_AVX2 inline __attribute__((always_inline)) __m256d zero4(__m256d a) {
+KINEMA_TARGET_AVX2 inline __attribute__((always_inline)) __m256d zero4(__m256d a) {
   return _mm256_cmp_pd(a, _mm256_setzero_pd(), _CMP_EQ_OQ);
 }
 
 template <bool kScipySignAtPi>
-KINEMA_LOG_AVX2 inline __attribute__((always_inline)) QuaternionLogGroup4 quaternion_log_group4(const double* p,
-                                                                                                double series2) {
+KINEMA_TARGET_AVX2 inline __attribute__((always_inline)) QuaternionLogGroup4 quaternion_log_group4(const double* p,
+                                                                                                   double series2) {
   QuaternionLogGroup4 g;
   for (int k = 0; k < 4; ++k) g.row[k] = _mm256_loadu_pd(p + 4 * k);
   // 4×4 transpose: X, Y, Z, W hold one component of the four quaternions.
@@ -76,9 +76,9 @@ KINEMA_LOG_AVX2 inline __attribute__((always_inline)) QuaternionLogGroup4 quater
 // The four rotation vectors from the half angles atan2(n, w): (2·half/n · ±v) · scale. Each row is
 // stored whole (x, y, z and a fourth value) at o + 3k, in order, so the fourth value lands on the
 // next element's x and is overwritten by it: o must have room for 13 values.
-KINEMA_LOG_AVX2 inline __attribute__((always_inline)) void quaternion_log_finish4(const QuaternionLogGroup4& g,
-                                                                                  __m256d half, __m256d scale,
-                                                                                  double* o) {
+KINEMA_TARGET_AVX2 inline __attribute__((always_inline)) void quaternion_log_finish4(const QuaternionLogGroup4& g,
+                                                                                     __m256d half, __m256d scale,
+                                                                                     double* o) {
   const __m256d f = _mm256_div_pd(_mm256_mul_pd(_mm256_set1_pd(2.0), half), g.n);
   const __m256d signed_f = _mm256_xor_pd(f, g.sign);
   _mm256_storeu_pd(o, _mm256_mul_pd(_mm256_mul_pd(g.row[0], _mm256_permute4x64_pd(signed_f, 0x00)), scale));
@@ -90,8 +90,8 @@ KINEMA_LOG_AVX2 inline __attribute__((always_inline)) void quaternion_log_finish
 // Log(q_i) · scale for n quaternions. series_element(i) is called for each element whose ‖v‖ is
 // below the series threshold, after its group is written (it overwrites that element).
 template <bool kScipySignAtPi, class SeriesElement>
-KINEMA_LOG_AVX2 void quaternions_to_rotation_vectors_avx2(const double* xyzw, double scale, double* v, std::size_t n,
-                                                          double series2, const SeriesElement& series_element) {
+KINEMA_TARGET_AVX2 void quaternions_to_rotation_vectors_avx2(const double* xyzw, double scale, double* v, std::size_t n,
+                                                             double series2, const SeriesElement& series_element) {
   const __m256d s = _mm256_set1_pd(scale);
   const auto fix_series = [&](int mask, std::size_t first) {
     for (int l = 0; l < 4; ++l)
@@ -148,5 +148,4 @@ KINEMA_LOG_AVX2 void quaternions_to_rotation_vectors_avx2(const double* xyzw, do
 
 }  // namespace kinema::detail
 
-#undef KINEMA_LOG_AVX2
 #endif
