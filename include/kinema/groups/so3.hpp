@@ -191,12 +191,13 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
   Vector4 xyzw() const { return q_.coeffs(); }
   // R(q) = (1/‖q‖²)·[w²+x²−y²−z²  2(xy−wz)  2(xz+wy); 2(xy+wz)  w²−x²+y²−z²  2(yz−wx);
   //                  2(xz−wy)  2(yz+wx)  w²−x²−y²+z²]
-  // (the conventions page's matrix, written homogeneous of degree 0 in q). The rounding left in ‖q‖
-  // (about ε) would otherwise scale R − I and cost orthonormality: over 10⁶ random rotations this
-  // form keeps max |RᵀR − I| at 8.9e-16, where 1 − 2(y² + z²) (Eigen's toRotationMatrix) reaches 2.6e-15.
-  // 1/‖q‖² is taken as 2 − ‖q‖², one Newton step for it from 1: exact but for (‖q‖² − 1)², which the
-  // invariant |‖q‖ − 1| ≤ 4ε makes ~1e-31, and its first derivative at ‖q‖ = 1 is that of 1/‖q‖²
-  // (Jets), without a division: the division made the batch as_matrix 1.3-1.5x slower.
+  // (the conventions page's matrix, scaled by 1/‖q‖²). The rounding left in ‖q‖ (about ε) would
+  // otherwise scale R − I and cost orthonormality: over 10⁶ random rotations this form keeps
+  // max |RᵀR − I| at 8.9e-16, where 1 − 2(y² + z²) (Eigen's toRotationMatrix) reaches 2.6e-15.
+  // 1/‖q‖² is taken as 2 − ‖q‖², one Newton step for it from 1: its relative error is
+  // (‖q‖² − 1)², at most (8ε)² under the invariant |‖q‖ − 1| ≤ 4ε, far below ε; its first
+  // derivative at ‖q‖ = 1 is that of 1/‖q‖² (Jets); and it needs no division, which made the batch
+  // as_matrix 1.3-1.5x slower.
   Matrix3 matrix() const {
     const Scalar w = q_.w(), x = q_.x(), y = q_.y(), z = q_.z();
     const Scalar ww = w * w, xx = x * x, yy = y * y, zz = z * z;
