@@ -26,6 +26,7 @@
 #include "kinema/rotation/euler_batch.hpp"
 #include "kinema/rotation/euler_rates.hpp"
 #include "kinema/rotation/matrix.hpp"
+#include "kinema/rotation/matrix_batch.hpp"
 #include "kinema/rotation/quaternion.hpp"
 #include "kinema/rotation/rotvec_batch.hpp"
 #include "kinema/rotation/skew.hpp"

@@ -73,6 +73,16 @@ void so3_operations(Registry<G>& r) {
       [](const auto&, const auto& in, const auto& out) { write(load<G>(in[0]).quaternion_jacobian(), out[0]); },
       no_jacobians);
 
+  // ---- the rotation matrix: four elements at a time (rotation/matrix_batch.hpp), the same
+  // matrices as the generic per-element "matrix" it replaces ---------------------------------------
+  r.block_op(
+      {"matrix", {R::group("a")}, {R::matrix("out")}}, no_params,
+      [](NoParams, const S* q, S* m, std::size_t n, std::int64_t*) {
+        quaternions_to_matrices(q, m, n);
+        return std::int64_t(-1);
+      },
+      [](NoParams, const S*) {}, no_jacobians);
+
   // ---- rotation vectors and Euler angles (vector math over blocks) ------------------------
   // params (scale,): radians per unit of the input (π/180 for degrees).
   const auto scale_ctx = [](nb::handle p, std::size_t) { return nb::cast<double>(p[0]); };

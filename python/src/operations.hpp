@@ -25,6 +25,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -278,15 +279,7 @@ class Registry {
     };
     SingleKernel<S> single;
     if constexpr (std::is_same_v<std::decay_t<decltype(prepare(nb::handle(), 0))>, NoParams>) {
-      // No free extent (the single element's shapes are the items'), outputs of at most 3
-      // dimensions, nothing counted.
-      bool fixed = !decl.counts && NI > 0;
-      for (const auto* ops : {&decl.inputs, &decl.outputs})
-        for (const OperandSpec& o : *ops) {
-          fixed = fixed && o.item.size() <= 3;
-          for (int d : o.item) fixed = fixed && d != kFree;
-        }
-      if (fixed)
+      if (has_single_element_path(decl))
         single = [value](const S* const* in, S* const* out) {
           std::array<const S*, NI> i;
           std::array<S*, NO> o;
@@ -338,10 +331,32 @@ class Registry {
       }
       return o;
     };
-    install(std::move(decl), std::move(kernel), SingleKernel<S>());
+    SingleKernel<S> single;
+    if constexpr (std::is_same_v<std::decay_t<decltype(prepare(nb::handle(), 0))>, NoParams>) {
+      if (has_single_element_path(decl))
+        single = [block, message](const S* const* in, S* const* out) {
+          std::int64_t count = 0;
+          if (block(NoParams{}, in[0], out[0], 1, &count) >= 0) {
+            message(NoParams{}, in[0]);
+            throw std::invalid_argument("non-finite input");
+          }
+        };
+    }
+    install(std::move(decl), std::move(kernel), std::move(single));
   }
 
  private:
+  // The single-element path of dispatch.cpp serves an operation without parameters whose shapes
+  // are fixed (no free extent, outputs of at most 3 dimensions) and that counts nothing.
+  static bool has_single_element_path(const OpDecl& decl) {
+    bool fixed = !decl.counts && !decl.inputs.empty();
+    for (const auto* ops : {&decl.inputs, &decl.outputs})
+      for (const OperandSpec& o : *ops) {
+        fixed = fixed && o.item.size() <= 3;
+        for (int d : o.item) fixed = fixed && d != kFree;
+      }
+    return fixed;
+  }
   static void check_decl(const OpDecl& decl, std::size_t ni, std::size_t no) {
     if (decl.inputs.size() != ni || decl.outputs.size() != no || ni > kMaxOperands || no > kMaxOperands ||
         decl.jacobians.size() > kMaxOperands)
@@ -645,6 +660,7 @@ void lie_group_operations(Registry<G>& r) {
       {"distance", {R::group("a"), R::group("b")}, {R::scalar("out")}}, no_params,
       [](const auto&, const auto& in, const auto& out) { *out[0] = load<G>(in[0]).minus(load<G>(in[1])).norm(); },
       no_jacobians);
+  // (SO(3) replaces this with a vector loop over the batch: bind_so3.cpp.)
   r.template op<1, 1>(
       {"matrix", {R::group("a")}, {R::matrix("out")}}, no_params,
       [](const auto&, const auto& in, const auto& out) { write(load<G>(in[0]).matrix(), out[0]); }, no_jacobians);

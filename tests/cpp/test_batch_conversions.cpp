@@ -1,11 +1,13 @@
-// rotation/euler_batch.hpp and rotation/rotvec_batch.hpp against the scalar conversions. Built
+// rotation/euler_batch.hpp, rotation/rotvec_batch.hpp and rotation/matrix_batch.hpp against the
+// scalar conversions. Built
 // twice (tests/cpp/CMakeLists.txt): test_batch_conversions with std:: math, where a batch must
-// equal SO3::from_euler / quaternion_to_euler / SO3::from_rotation_vector / SO3::log to the last
+// equal SO3::from_euler / quaternion_to_euler / SO3::from_rotation_vector / SO3::log / SO3::matrix to the last
 // bit, in each instruction set the block loops are compiled for (run once per KINEMA_VECTOR_MATH
 // setting), and test_batch_conversions_libmvec with KINEMA_USE_LIBMVEC (when glibc has it), where
 // glibc's vector routines may differ by a few ulp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -280,6 +282,68 @@ TEST(RotvecBatch, AnElementsResultDoesNotDependOnItsPlaceInTheBatch) {
     for (int k = 0; k < 4; ++k) ASSERT_EQ(one[k], q[4 * i + k]) << i;
     quaternions_to_rotation_vectors(q.data() + 4 * i, 1.0, r1.data(), 1);
     for (int k = 0; k < 3; ++k) ASSERT_EQ(r1[k], r[3 * i + k]) << i;
+  }
+}
+
+// ---- quaternions → matrices ---------------------------------------------------------------------
+// Unit quaternions of test_log_quaternions (both signs, θ = π, θ = 0 and tiny θ), with elements a
+// few ε off unit length (the invariant allows 4ε) and exact axis quaternions mixed in.
+std::vector<double> test_matrix_quaternions(std::size_t n, unsigned seed) {
+  auto q = test_log_quaternions(n, seed);
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (std::size_t i = 2; i < n; i += 5)
+    for (int k = 0; k < 4; ++k) q[4 * i + k] *= 1 + (i % 2 ? 3 : -4) * eps;
+  const double axes[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  for (std::size_t i = 3, a = 0; i < n; i += 11, ++a)
+    for (int k = 0; k < 4; ++k) q[4 * i + k] = axes[a % 4][k];
+  return q;
+}
+
+TEST(MatrixBatch, AsMatrixEqualsSo3MatrixBitForBit) {
+  // Sizes on either side of the AVX2 loop's groups of four.
+  for (std::size_t n : {0u, 1u, 3u, 4u, 5u, 7u, 8u, 9u, 13u, 64u, 2001u}) {
+    const auto q = test_matrix_quaternions(n, 17 + n);
+    std::vector<double> m(9 * n + 1, -7.0);  // one past the end: must stay untouched
+    quaternions_to_matrices(q.data(), m.data(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Matrix3d R =
+          SO3d::from_storage_unchecked(Eigen::Vector4d(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3])).matrix();
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) ASSERT_EQ(m[9 * i + 3 * r + c], R(r, c)) << "n=" << n << " i=" << i;
+    }
+    EXPECT_EQ(m[9 * n], -7.0) << "written past the end, n=" << n;
+  }
+}
+
+TEST(MatrixBatch, TheMatricesAreOrthonormalOnRandomRotations) {
+  const std::size_t n = 100000;
+  std::mt19937 gen(5);
+  std::normal_distribution<double> g;
+  std::vector<double> q(4 * n), m(9 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector4d v(g(gen), g(gen), g(gen), g(gen));
+    Eigen::Map<Eigen::Vector4d>(q.data() + 4 * i) = v.normalized();
+  }
+  quaternions_to_matrices(q.data(), m.data(), n);
+  double worst = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(m.data() + 9 * i);
+    worst = std::max(worst, (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff());
+    ASSERT_GT(R.determinant(), 0.0) << i;
+  }
+  EXPECT_LE(worst, 1e-15);
+}
+
+TEST(MatrixBatch, FloatUsesTheScalarFormulaExactly) {
+  const std::size_t n = 37;
+  const auto qd = test_matrix_quaternions(n, 3);
+  std::vector<float> q(qd.begin(), qd.end()), m(9 * n);
+  quaternions_to_matrices(q.data(), m.data(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Matrix3f R =
+        SO3f::from_storage_unchecked(Eigen::Vector4f(q[4 * i], q[4 * i + 1], q[4 * i + 2], q[4 * i + 3])).matrix();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(m[9 * i + 3 * r + c], R(r, c)) << i;
   }
 }
 

@@ -189,24 +189,12 @@ class SO3 : public LieGroupBase<SO3<Scalar_>> {
   const QuaternionType& quaternion() const { return q_; }
   Vector4 wxyz() const { return Vector4(q_.w(), q_.x(), q_.y(), q_.z()); }
   Vector4 xyzw() const { return q_.coeffs(); }
-  // R(q) = (1/‖q‖²)·[w²+x²−y²−z²  2(xy−wz)  2(xz+wy); 2(xy+wz)  w²−x²+y²−z²  2(yz−wx);
-  //                  2(xz−wy)  2(yz+wx)  w²−x²−y²+z²]
-  // (the conventions page's matrix, scaled by 1/‖q‖²). The rounding left in ‖q‖ (about ε) would
-  // otherwise scale R − I and cost orthonormality: over 10⁶ random rotations this form keeps
-  // max |RᵀR − I| at 8.9e-16, where 1 − 2(y² + z²) (Eigen's toRotationMatrix) reaches 2.6e-15.
-  // 1/‖q‖² is taken as 2 − ‖q‖², one Newton step for it from 1: its relative error is
-  // (‖q‖² − 1)², at most (8ε)² under the invariant |‖q‖ − 1| ≤ 4ε, far below ε; its first
-  // derivative at ‖q‖ = 1 is that of 1/‖q‖² (Jets); and it needs no division, which made the batch
-  // as_matrix 1.3-1.5x slower.
+  // R(q), scaled by 1/‖q‖² through a Newton step (unit_quaternion_matrix_rows in
+  // rotation/quaternion.hpp says why that form).
   Matrix3 matrix() const {
-    const Scalar w = q_.w(), x = q_.x(), y = q_.y(), z = q_.z();
-    const Scalar ww = w * w, xx = x * x, yy = y * y, zz = z * z;
-    const Scalar h = Scalar(2) - (ww + xx + (yy + zz)), k = Scalar(2) * h;
-    Matrix3 R;
-    R << h * ((ww + xx) - (yy + zz)), k * (x * y - w * z), k * (x * z + w * y),  //
-        k * (x * y + w * z), h * ((ww + yy) - (xx + zz)), k * (y * z - w * x),   //
-        k * (x * z - w * y), k * (y * z + w * x), h * ((ww + zz) - (xx + yy));
-    return R;
+    Scalar m[9];
+    unit_quaternion_matrix_rows(q_.x(), q_.y(), q_.z(), q_.w(), m);
+    return Eigen::Map<const Eigen::Matrix<Scalar, 3, 3, Eigen::RowMajor>>(m);
   }
   Matrix3 rotation_matrix() const { return matrix(); }
   Vector3 to_rotation_vector() const { return log(); }

@@ -96,6 +96,32 @@ Eigen::Matrix<S, 3, 3> quaternion_to_matrix(const Eigen::Quaternion<S>& q) {
   return R;
 }
 
+// The rotation matrix of q = (x, y, z, w), row by row into m[0..8], scaled by 1/‖q‖²:
+//   [w²+x²−y²−z²  2(xy−wz)  2(xz+wy); 2(xy+wz)  w²−x²+y²−z²  2(yz−wx); 2(xz−wy)  2(yz+wx)  w²−x²−y²+z²]
+// (the conventions page's matrix), with 1/‖q‖² taken as 2 − ‖q‖², one Newton step for it from 1.
+// SO3::matrix() and the batched quaternions_to_matrices (rotation/matrix_batch.hpp) are this
+// formula. Why this form:
+// - The rounding left in ‖q‖ (about ε) would otherwise scale R − I and cost orthonormality: over
+//   10⁶ random rotations max |RᵀR − I| is 8.9e-16 here, where 1 − 2(y² + z²) (Eigen's
+//   toRotationMatrix) reaches 2.6e-15.
+// - The Newton step's relative error is (‖q‖² − 1)², at most (8ε)² under the invariant
+//   |‖q‖ − 1| ≤ 4ε, far below ε; its first derivative at ‖q‖ = 1 is that of 1/‖q‖² (Jets); and it
+//   needs no division, which made the batch as_matrix 1.3-1.5x slower.
+template <class S>
+void unit_quaternion_matrix_rows(const S& x, const S& y, const S& z, const S& w, S* m) {
+  const S ww = w * w, xx = x * x, yy = y * y, zz = z * z;
+  const S h = S(2) - (ww + xx + (yy + zz)), k = S(2) * h;
+  m[0] = h * ((ww + xx) - (yy + zz));
+  m[1] = k * (x * y - w * z);
+  m[2] = k * (x * z + w * y);
+  m[3] = k * (x * y + w * z);
+  m[4] = h * ((ww + yy) - (xx + zz));
+  m[5] = k * (y * z - w * x);
+  m[6] = k * (x * z - w * y);
+  m[7] = k * (y * z + w * x);
+  m[8] = h * ((ww + zz) - (xx + yy));
+}
+
 // Matrix → unit quaternion, the one algorithm of kinema (SO3::from_matrix, project, and the Python
 // from_matrix all use it), after Markley 2008, "Unit quaternion from rotation matrix", J. Guid.
 // Control Dyn. 31(2). The symmetric matrix 4 q qᵀ has the columns
