@@ -16,8 +16,9 @@ Python calls (the whole ``a * b``, ``r.apply(v)`` expression). Times are the bes
 repetitions. Not a test: nothing here asserts.
 
 ``--baseline`` compares this kinema with another installation (e.g. the package of an older
-commit, in its own venv) by running the same kinema cases in two worker processes, one per
-installation, and alternating them call by call: both see the same load at the same moment. The
+commit, in its own venv) by running the same kinema cases in worker processes, three per
+installation, and alternating them call by call: both see the same load at the same moment, and
+no installation's result hangs on where one process's address space put its arrays. The
 ratio is taken on the process CPU time of each call (best of the repetitions), which on a shared
 machine is far steadier than wall time; the wall-time ratio is printed beside it.
 """
@@ -232,7 +233,8 @@ def main():
 
 
 # ---- --baseline: two installations, alternated call by call ------------------------------------
-BASELINE_REPEATS = 9
+BASELINE_WORKERS = 3  # processes per installation (compare_with says why more than one)
+BASELINE_REPEATS = 5  # calls per case and process
 SINGLE_CALLS = 100_000  # single-element calls per timed repetition
 
 
@@ -273,32 +275,45 @@ def compare_with(baseline):
     """Per case: (this kinema's CPU time, the baseline's, CPU ratio, wall ratio), alternated calls.
 
     The baseline runs this same file (``--worker``), so it times the same cases through whatever
-    of kinema's API it has; a case its kinema lacks makes it fail at start-up.
+    of kinema's API it has; a case its kinema lacks makes it fail at start-up. Each installation
+    runs in BASELINE_WORKERS processes and a case's time is the best over all of them: the
+    memory-bound cases (as_matrix, apply) differ by up to 1.35x from one process to the next of
+    the same installation (how many of a fresh 72 MB output's pages the kernel maps as huge pages
+    is fixed per process: 205 page faults per as_matrix call in some, 716 in others, with
+    11.1-11.8 ms against 12.1-15.1 ms), so one process per side compared a draw of that, not the
+    code.
     """
     cmd = [__file__, "--worker"]
     env = dict(os.environ, PYTHONPATH="")  # each interpreter imports its own kinema
-    procs = [
-        subprocess.Popen([exe, *cmd], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env, cwd="/")
+    sides = [
+        [
+            subprocess.Popen([exe, *cmd], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env, cwd="/")
+            for _ in range(BASELINE_WORKERS)
+        ]
         for exe in (sys.executable, baseline)
     ]
-    names = [json.loads(p.stdout.readline()) for p in procs]
-    if names[0] != names[1]:
-        raise RuntimeError(f"the two workers time different cases: {names}")
+    names = [[json.loads(p.stdout.readline()) for p in procs] for procs in sides]
+    first = names[0][0]
+    if any(n != first for ns in names for n in ns):
+        raise RuntimeError(f"the workers time different cases: {names}")
     out = {}
-    for name in names[0]:
+    for name in first:
         times = [[], []]
         for i in range(BASELINE_REPEATS):
-            for w in (0, 1) if i % 2 == 0 else (1, 0):  # alternate who goes first
-                procs[w].stdin.write(name + "\n")
-                procs[w].stdin.flush()
-                times[w].append(json.loads(procs[w].stdout.readline()))
+            for j in range(BASELINE_WORKERS):
+                for w in (0, 1) if (i + j) % 2 == 0 else (1, 0):  # alternate who goes first
+                    p = sides[w][j]
+                    p.stdin.write(name + "\n")
+                    p.stdin.flush()
+                    times[w].append(json.loads(p.stdout.readline()))
         wall = [min(t[0] for t in ts) for ts in times]
         cpu = [min(t[1] for t in ts) for ts in times]
         per = SINGLE_CALLS if name.startswith("single") else 1
         out[name] = (cpu[0] / per, cpu[1] / per, cpu[0] / cpu[1], wall[0] / wall[1])
-    for p in procs:
-        p.stdin.close()
-        p.wait()
+    for procs in sides:
+        for p in procs:
+            p.stdin.close()
+            p.wait()
     return out
 
 
@@ -356,8 +371,8 @@ def report(bw, ours, base, base_label, peers, vm, scalar, threads):
         lines += [
             "",
             f"This kinema against `{base_label}` (`--baseline`), the same cases alternated call by call "
-            f"in two processes, best of {BASELINE_REPEATS} each; CPU time per call (per element call "
-            "for single elements):",
+            f"in {BASELINE_WORKERS} processes per installation, best of {BASELINE_WORKERS * BASELINE_REPEATS} "
+            "calls each; CPU time per call (per element call for single elements):",
             "",
             "| operation | now (CPU) | before (CPU) | now / before (CPU) | now / before (wall) |",
             "|---|---:|---:|---:|---:|",
