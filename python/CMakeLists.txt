@@ -54,7 +54,8 @@ function(kinema_add_pgo_module)
   # A normal variable hides the cache entry (the wheel's Eigen) for this function's find_package
   # calls only; the Eigen3::Eigen target already defined stays as it is.
   get_filename_component(Eigen3_DIR "${_kinema_system_eigen}" DIRECTORY)
-  find_package(Ceres 2.1 QUIET)
+  include(${PROJECT_SOURCE_DIR}/cmake/ceres.cmake)
+  kinema_find_ceres()
   if(NOT Ceres_FOUND OR NOT EIGEN3_INCLUDE_DIR)
     message(WARNING "kinema.PoseGraph not built: needs Ceres >= 2.1 (libceres-dev)")
     return()

@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 find_package(Boost 1.71 QUIET)          # header-only Boost.Multiprecision: the 50-digit oracle
-find_package(Ceres 2.1 QUIET)           # ceres::Jet automatic differentiation
+include(${PROJECT_SOURCE_DIR}/cmake/ceres.cmake)
+kinema_find_ceres()  # ceres::Jet automatic differentiation
 
 include(GoogleTest)
 
