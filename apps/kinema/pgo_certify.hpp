@@ -85,7 +85,8 @@ CertifyOutcome certify_graph(io::PoseGraph<D>& g, const CertifyArgs& a, int thre
     const auto& l = s.levels[k];
     js << (k ? ", " : "") << "{\"rank\": " << l.rank << ", \"cost\": " << json_number(l.cost)
        << ", \"lambda_min\": " << json_number(l.lambda_min) << ", \"certified\": " << (l.certified ? "true" : "false")
-       << ", \"iterations\": " << l.iterations << ", \"seconds\": " << json_number(l.seconds) << "}";
+       << ", \"iterations\": " << l.iterations << ", \"newton_steps\": " << l.newton_steps
+       << ", \"seconds\": " << json_number(l.seconds) << "}";
   }
   js << "]}";
   out.json = js.str();

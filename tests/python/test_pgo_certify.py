@@ -137,6 +137,7 @@ def test_same_certificate_as_the_program(tmp_path):
     assert c.lambda_min == pytest.approx(cert["lambda_min"], rel=1e-6, abs=1e-12)
     assert [lv.rank for lv in c.levels] == [lv["rank"] for lv in cert["levels"]]
     assert [lv.iterations for lv in c.levels] == [lv["iterations"] for lv in cert["levels"]]
+    assert [lv.newton_steps for lv in c.levels] == [lv["newton_steps"] for lv in cert["levels"]]
     # optimize(init="certified") is the program's refinement from the certified start.
     r = PoseGraph.read_g2o(path).optimize(init="certified")
     assert r.summary.init == "certified" == s["init"]

@@ -50,8 +50,10 @@ struct CertifyOptions {
   int max_rank = 10;         // the staircase stops (not certified) above this rank (r ≤ max_rank)
   int max_iterations = 500;  // Levenberg-Marquardt iterations at most per staircase level
   // Levenberg-Marquardt stops at a relative decrease below function_tolerance; the Newton steps
-  // (newton_polish) then converge quadratically where it would converge linearly.
-  double function_tolerance = 1e-5;
+  // (newton_polish) then converge quadratically where it would converge linearly. Where they do
+  // not converge from there, Levenberg-Marquardt goes on to fallback_function_tolerance.
+  double function_tolerance = 1e-3;
+  double fallback_function_tolerance = 1e-5;
   double gradient_tolerance = 1e-12;
   double parameter_tolerance = 1e-14;
   int newton_steps = 10;  // Riemannian Newton steps at most after each Levenberg-Marquardt solve; 0: none
@@ -285,7 +287,7 @@ class ShiftInvertOp {
 
 struct Certificate {
   bool holds = false;
-  // The smallest shift η' (η, η·1e-4, η·1e-8, η·1e-12) at which Q − Λ + η'I factorised:
+  // The smallest shift η' tried (η·1e-8, η·1e-6, η·1e-4, η) at which Q − Λ + η'I factorised:
   // a proof that λ_min(Q − Λ) > −η' (infinity when not even η did).
   double proven_shift = std::numeric_limits<double>::infinity();
   double lambda_min = std::numeric_limits<double>::quiet_NaN();
@@ -318,21 +320,19 @@ Certificate certificate(const DataMatrix<D>& data, const Eigen::MatrixXd& X, dou
   const Sparse base = data.full() + shift;  // [L V; Vᵀ C − Λ]: same pattern as M
   ShiftInvertOp op(base, I, nt);
   Certificate out;
-  op.set_shift(-tolerance);
-  out.holds = op.ok();
+  // A factorisation at shift η' proves λ_min > −η' (and one at a shift implies one at every
+  // larger shift). The shifts η·10⁻⁸, η·10⁻⁶, η·10⁻⁴ and η (SE-Sync's test), smallest first, up
+  // to the first that factorises: at an optimum that is usually the first (η·10⁻¹² failed on intel;
+  // on parking-garage, λ_min ≈ −1e-12, the second), so the test costs one or two factorisations.
+  // The shift kept, near λ_min, also separates λ_min from the d-fold eigenvalue 0 of S at Yᵀ,
+  // which the Lanczos iteration would otherwise confuse with an eigenvalue in (−η, 0).
   double sigma = -tolerance;
-  if (out.holds) {
-    // Closer shifts: each that factorises proves more, and a shift near λ_min separates it from
-    // the d-fold eigenvalue 0 of S at Yᵀ, which the Lanczos iteration would otherwise confuse
-    // with an eigenvalue in (−η, 0).
-    out.proven_shift = tolerance;
-    for (int k = 1; k <= 3; ++k) {
-      op.set_shift(-tolerance * std::pow(1e-4, k));
-      if (!op.ok()) break;
-      out.proven_shift = tolerance * std::pow(1e-4, k);
+  for (const double closer : {1e-8, 1e-6, 1e-4, 1.0}) {
+    op.set_shift(-tolerance * closer);
+    if (op.ok()) {
+      out.holds = true, out.proven_shift = tolerance * closer, sigma = -tolerance * closer;
+      break;
     }
-    sigma = -out.proven_shift;
-    op.set_shift(sigma);
   }
   // When the test failed, a shift below λ_min: further down until the factorisation succeeds
   // (the Schur complement's λ_min is at least the block matrix's, so a Gershgorin bound of the
@@ -364,81 +364,174 @@ Certificate certificate(const DataMatrix<D>& data, const Eigen::MatrixXd& X, dou
 // here, so its quadratic form on tangent vectors Ξ = [δT ξ] is 2 tr(Ξ (M − diag(0, Λ)) Ξᵀ). Each
 // step solves Pᵀ((M − diag(0, Λ)) ⊗ I_r) P δ = −Pᵀ vec(Z M), P the tangent bases, by sparse
 // Cholesky, retracts, and is kept when F decreases. Stops when a step does not lower F, when the
-// Hessian is not positive definite (away from a minimum), or after max_steps. Returns the steps
-// kept.
+// Hessian is not positive definite (away from a minimum), or after max_steps; and, converged, once
+// a step's predicted decrease is at rounding level (below).
+//
+// The system is assembled block by block, never as the products Pᵀ K P: P is block diagonal (the
+// identity on the translations, the tangent basis B_v of St(d, r) at Y_v on rotation v), so the
+// Hessian's block between rotations u and v is B_uᵀ (A_uv ⊗ I_r) B_v, that between translation c
+// and rotation v is (A_cv ⊗ I_r) B_v, and that between translations c and c' is A_cc' I_r, for
+// A = M − diag(0, Λ) and ⊗ in the order of vec(Y_v) (its r entries per column of Y_v). Only the
+// lower triangle is formed (the Cholesky factorisations read no other), the anchor's rotation has
+// no columns (it stays, the O(r) gauge), and the pattern is the same at every step, so its
+// ordering and symbolic factorisation are computed once per call.
+struct NewtonResult {
+  int steps = 0;           // steps kept
+  bool converged = false;  // stopped at rounding level (below), not at a Hessian that is not
+                           // positive definite, a step that did not lower F, or max_steps
+};
+
 template <int D>
-int newton_polish(const DataMatrix<D>& data, Eigen::MatrixXd& X, int max_steps) {
+NewtonResult newton_polish(const DataMatrix<D>& data, Eigen::MatrixXd& X, int max_steps) {
   using Sparse = Eigen::SparseMatrix<double>;
-  const int n = data.n(), nt = n - 1, r = static_cast<int>(X.cols());
+  const Sparse& M = data.full();
+  const int n = data.n(), nt = n - 1, r = static_cast<int>(X.cols()), anchor = data.anchor();
   const StiefelManifold st(D, r);
-  const int k = st.TangentSize(), N = nt + D * n;
-  const int rows = N * r, cols = nt * r + n * k;
+  const int k = st.TangentSize(), rd = r * D, N = nt + D * n;
+  const int cols = nt * r + (n - 1) * k;
+  // Tangent column of rotation v's first coordinate (−1 for the anchor).
+  std::vector<int> rcol(n, -1);
+  for (int v = 0, c = nt * r; v < n; ++v)
+    if (v != anchor) rcol[v] = c, c += k;
+  // The node of row or column c of M: a translation (c < nt) or rotation (c − nt) / d.
+  const auto rotation_of = [&](int c) { return c < nt ? -1 : (c - nt) / D; };
   double f = data.cost(X);
-  int steps = 0;
-  while (steps < max_steps) {
+  // F's rounding level: its terms are each at most about tr(M) (‖Y_v‖ = √d, translations of the
+  // graph's size); a predicted decrease below 1e-8 F plus that is converged (below).
+  double trace = 0;
+  for (int c = 0; c < N; ++c) trace += M.coeff(c, c);
+  const double rounding = std::numeric_limits<double>::epsilon() * trace;
+  NewtonResult result;
+  SparseLLT llt;
+  bool analysed = false;
+  std::vector<Eigen::MatrixXd> B(n);
+  std::vector<Eigen::Triplet<double>> trip;
+  // Per node u, the block A_uv of the rotation v being visited (d × d for a rotation, 1 × d for a
+  // translation), and the nodes met; mark[u] == v while u's block is in use.
+  std::vector<Eigen::Matrix<double, D, D>> block(N);
+  std::vector<int> mark(N, -1), met;
+  while (result.steps < max_steps) {
+    std::fill(mark.begin(), mark.end(), -1);
     Eigen::MatrixXd Zt(N, r);  // Zᵀ = [T; X], T the optimal translations
     Zt.topRows(nt) = data.optimal_translations(X);
     Zt.bottomRows(D * n) = X;
-    const Eigen::MatrixXd W = data.full() * Zt;  // M Zᵀ: row c is column c of Z M
-    std::vector<Eigen::Triplet<double>> pt, lt;
-    pt.reserve(static_cast<size_t>(nt) * r + static_cast<size_t>(n) * r * D * k);
-    lt.reserve(static_cast<size_t>(n) * D * D);
-    for (int c = 0; c < nt * r; ++c) pt.emplace_back(c, c, 1.0);
+    const Eigen::MatrixXd W = M * Zt;  // M Zᵀ: row c is column c of Z M
+    // Λ_v = sym((Q YᵀY)_vv) and the tangent bases.
+    std::vector<Eigen::Matrix<double, D, D>> Lam(n);
     for (int v = 0; v < n; ++v) {
+      const Eigen::Matrix<double, D, D> G = W.middleRows(nt + D * v, D) * X.middleRows(D * v, D).transpose();
+      Lam[v] = 0.5 * (G + G.transpose());
       const Eigen::MatrixXd Yv = X.middleRows(D * v, D).transpose();  // r × d
-      const Eigen::MatrixXd B = st.tangent_basis(Yv.data());          // rd × k
-      const int row0 = (nt + D * v) * r, col0 = nt * r + v * k;
-      if (v != data.anchor())  // the anchor's Y stays (the O(r) gauge, as in the Ceres problem)
+      B[v] = st.tangent_basis(Yv.data());                             // rd × k
+    }
+    // The gradient Pᵀ vec(Z M).
+    Eigen::VectorXd g(cols);
+    for (int c = 0; c < nt; ++c) g.segment(c * r, r) = W.row(c).transpose();
+    for (int v = 0; v < n; ++v) {
+      if (rcol[v] < 0) continue;
+      Eigen::VectorXd e(rd);  // vec of (rows of W for v)ᵀ, r × d
+      for (int d = 0; d < D; ++d) e.segment(d * r, r) = W.row(nt + D * v + d).transpose();
+      g.segment(rcol[v], k) = B[v].transpose() * e;
+    }
+    // The lower triangle of the Hessian. Translation columns first (rows c ≥ column c').
+    trip.clear();
+    for (int c0 = 0; c0 < nt; ++c0)
+      for (Sparse::InnerIterator it(M, c0); it; ++it) {
+        const int c = static_cast<int>(it.row());
+        if (c < c0) continue;
+        if (c < nt) {
+          for (int a = 0; a < r; ++a) trip.emplace_back(c * r + a, c0 * r + a, it.value());
+        }
+      }
+    // Rotation columns, a rotation v at a time: its d columns of A = M − diag(0, Λ), gathered per
+    // node u of their rows; then the blocks with u after v (translations come before every
+    // rotation, so their blocks with v are above the diagonal: they are emitted transposed, as
+    // rows of v against columns of c).
+    for (int v = 0; v < n; ++v) {
+      met.clear();
+      for (int d2 = 0; d2 < D; ++d2) {
+        const int col = nt + D * v + d2;
+        for (Sparse::InnerIterator it(M, col); it; ++it) {
+          const int c = static_cast<int>(it.row());
+          const int u = rotation_of(c);
+          const int node = c < nt ? c : nt + u;  // slot of the node
+          if (mark[node] != v) {
+            mark[node] = v;
+            block[node].setZero();
+            met.push_back(node);
+          }
+          block[node](c < nt ? 0 : (c - nt) % D, d2) += it.value();
+        }
+      }
+      if (rcol[v] < 0) continue;
+      for (const int node : met) {
+        if (node < nt) {
+          // (A_cv ⊗ I_r) B_v: row c·r + a, tangent column j of v; emitted as (v's row, c's column).
+          const Eigen::Matrix<double, 1, D> Acv = block[node].row(0);
+          for (int j = 0; j < k; ++j)
+            for (int a = 0; a < r; ++a) {
+              double h = 0;
+              for (int d2 = 0; d2 < D; ++d2) h += Acv(d2) * B[v](d2 * r + a, j);
+              trip.emplace_back(rcol[v] + j, node * r + a, h);
+            }
+          continue;
+        }
+        const int u = node - nt;
+        if (u < v || rcol[u] < 0) continue;
+        Eigen::Matrix<double, D, D> Auv = block[node];
+        if (u == v) Auv -= Lam[v];
+        // B_uᵀ (A_uv ⊗ I_r) B_v: (A_uv ⊗ I_r) B_v first (rd × k).
+        Eigen::MatrixXd AB(rd, k);
         for (int j = 0; j < k; ++j)
-          for (int e = 0; e < r * D; ++e)
-            if (B(e, j) != 0.0) pt.emplace_back(row0 + e, col0 + j, B(e, j));
-      const Eigen::MatrixXd G = W.middleRows(nt + D * v, D) * X.middleRows(D * v, D).transpose();  // (Q YᵀY)_vv
-      for (int a = 0; a < D; ++a)
-        for (int b = 0; b < D; ++b) lt.emplace_back(nt + D * v + a, nt + D * v + b, -0.5 * (G(a, b) + G(b, a)));
+          for (int du = 0; du < D; ++du)
+            for (int a = 0; a < r; ++a) {
+              double h = 0;
+              for (int dv = 0; dv < D; ++dv) h += Auv(du, dv) * B[v](dv * r + a, j);
+              AB(du * r + a, j) = h;
+            }
+        const Eigen::MatrixXd Huv = B[u].transpose() * AB;  // k × k
+        for (int j = 0; j < k; ++j)
+          for (int i = u == v ? j : 0; i < k; ++i) trip.emplace_back(rcol[u] + i, rcol[v] + j, Huv(i, j));
+      }
     }
-    Sparse P(rows, cols), Lam(N, N);
-    P.setFromTriplets(pt.begin(), pt.end());
-    Lam.setFromTriplets(lt.begin(), lt.end());
-    const Sparse A = data.full() + Lam;
-    std::vector<Eigen::Triplet<double>> kt;
-    kt.reserve(static_cast<size_t>(A.nonZeros()) * r);
-    for (int c = 0; c < A.outerSize(); ++c)
-      for (Sparse::InnerIterator it(A, c); it; ++it)
-        for (int a = 0; a < r; ++a)
-          kt.emplace_back(static_cast<int>(it.row()) * r + a, static_cast<int>(it.col()) * r + a, it.value());
-    Sparse K(rows, rows);
-    K.setFromTriplets(kt.begin(), kt.end());
-    Sparse H = Sparse(P.transpose()) * K * P;
-    // A damping far below the curvature: the anchor's own coordinates (empty columns of P) and,
-    // for r ≥ d + 2, the O(r − d) gauge left by fixing one Y_i have none.
+    Sparse H(cols, cols);
+    H.setFromTriplets(trip.begin(), trip.end());
+    // A damping far below the curvature: for r ≥ d + 2 fixing one Y_i leaves an O(r − d) gauge
+    // without any.
     double max_diagonal = 0;
-    for (int c = 0; c < H.outerSize(); ++c) max_diagonal = std::max(max_diagonal, H.coeff(c, c));
-    {
-      Sparse I(cols, cols);
-      I.setIdentity();
-      H += (1e-12 * max_diagonal) * I;
-    }
-    const Eigen::MatrixXd Wt = W.transpose();  // r × N: vec(Z M), column-major
-    const Eigen::VectorXd g = P.transpose() * Eigen::Map<const Eigen::VectorXd>(Wt.data(), rows);
-    SparseLLT llt;
-    llt.compute(H);
+    for (int c = 0; c < cols; ++c) max_diagonal = std::max(max_diagonal, H.coeff(c, c));
+    for (int c = 0; c < cols; ++c) H.coeffRef(c, c) += 1e-12 * max_diagonal;
+    if (!analysed) llt.analyzePattern(H), analysed = true;
+    llt.factorize(H);
     if (llt.info() != Eigen::Success) break;
-    const Eigen::VectorXd xi = P * Eigen::VectorXd(-llt.solve(g));  // the ambient step, column-major over Z
+    const Eigen::VectorXd delta = -llt.solve(g);
     Eigen::MatrixXd Xn = X;
     for (int v = 0; v < n; ++v) {
-      const Eigen::Map<const Eigen::MatrixXd> step(xi.data() + static_cast<size_t>(nt + D * v) * r, r, D);
-      const Eigen::MatrixXd Yv = X.middleRows(D * v, D).transpose() + step;
+      if (rcol[v] < 0) continue;
+      const Eigen::VectorXd step = B[v] * delta.segment(rcol[v], k);  // vec of the r × d step
+      const Eigen::MatrixXd Yv =
+          X.middleRows(D * v, D).transpose() + Eigen::Map<const Eigen::MatrixXd>(step.data(), r, D);
       Xn.middleRows(D * v, D) = StiefelManifold::polar(Yv).transpose();
     }
     const double fn = data.cost(Xn);
-    if (!(fn < f)) break;
+    if (!(fn < f)) {
+      // At rounding level already: F's change is rounding, not the model's prediction.
+      result.converged = -g.dot(delta) <= 1e-8 * f + rounding;
+      break;
+    }
     X = Xn;
-    ++steps;
-    const double decrease = f - fn;
+    ++result.steps;
     f = fn;
-    if (decrease <= 1e-15 * f) break;
+    // The step's predicted decrease gᵀH⁻¹g (the model's gradient and Hessian are 2g and 2H)
+    // matched the actual one to a few per cent. In the quadratic region the next one is about its
+    // square relative to F (sphere2500: 5.3e-9 F, then 4.6e-18 F; M3500: 4.6e-8 F, then 1.6e-14 F;
+    // intel: 4.4e-5 F, then 2.4e-12 F), so below 1e-8 F another step would change F by rounding.
+    if (-g.dot(delta) <= 1e-8 * f + rounding) {
+      result.converged = true;
+      break;
+    }
   }
-  return steps;
+  return result;
 }
 
 // The nearest rotations to the rank-r solution (Rosen et al. 2019, the rounding procedure): the
@@ -518,14 +611,21 @@ CertifySummary certify_pose_graph(io::PoseGraph<D>& g, const CertifyOptions& opt
     // Y_v loses nothing: O(r) acts transitively on St(d, r) and leaves the cost unchanged).
     std::vector<Eigen::MatrixXd> Y(n);
     std::vector<Eigen::VectorXd> T(n);
-    {
+    // Y and the optimal T from X, written into the buffers the Ceres problem points at.
+    const auto load = [&] {
       const Eigen::MatrixXd Topt = data.optimal_translations(X);  // (n − 1) × r
       for (int v = 0; v < n; ++v) {
+        Y[v].resize(r, D);
+        T[v].resize(r);
         Y[v] = X.middleRows(D * v, D).transpose();
         const int k = data.translation_index(v);
-        T[v] = k >= 0 ? Eigen::VectorXd(Topt.row(k).transpose()) : Eigen::VectorXd::Zero(r);
+        if (k >= 0)
+          T[v] = Topt.row(k).transpose();
+        else
+          T[v].setZero();
       }
-    }
+    };
+    load();
     ::ceres::Problem::Options po;
     po.manifold_ownership = ::ceres::DO_NOT_TAKE_OWNERSHIP;
     ::ceres::Problem problem(po);
@@ -546,22 +646,36 @@ CertifySummary certify_pose_graph(io::PoseGraph<D>& g, const CertifyOptions& opt
     so.trust_region_strategy_type = ::ceres::LEVENBERG_MARQUARDT;
     so.linear_solver_type = ::ceres::SPARSE_NORMAL_CHOLESKY;
     so.max_num_iterations = opt.max_iterations;
-    so.function_tolerance = opt.function_tolerance;
     so.gradient_tolerance = opt.gradient_tolerance;
     so.parameter_tolerance = opt.parameter_tolerance;
     so.num_threads = opt.threads;
     so.initial_trust_region_radius = opt.initial_trust_region_radius;
     so.logging_type = ::ceres::SILENT;
-    ::ceres::Solver::Summary summary;
-    const auto t_solve = Clock::now();
-    ::ceres::Solve(so, &problem, &summary);
-    out.solve_seconds += since(t_solve);
-    level.iterations = static_cast<int>(summary.iterations.size()) - 1;
-    if (!std::isfinite(summary.final_cost))
-      throw std::runtime_error("certify: the rank-" + std::to_string(r) + " solve diverged (" + summary.message + ")");
-    X.resize(D * n, r);
-    for (int v = 0; v < n; ++v) X.middleRows(D * v, D) = Y[v].transpose();
-    if (opt.newton_steps > 0) level.newton_steps = newton_polish(data, X, opt.newton_steps);
+    // Levenberg-Marquardt to a relative decrease of ftol, then the Newton steps; X holds the result.
+    const auto solve = [&](double ftol) {
+      so.function_tolerance = ftol;
+      ::ceres::Solver::Summary summary;
+      const auto t_solve = Clock::now();
+      ::ceres::Solve(so, &problem, &summary);
+      out.solve_seconds += since(t_solve);
+      level.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      if (!std::isfinite(summary.final_cost))
+        throw std::runtime_error("certify: the rank-" + std::to_string(r) + " solve diverged (" + summary.message +
+                                 ")");
+      X.resize(D * n, r);
+      for (int v = 0; v < n; ++v) X.middleRows(D * v, D) = Y[v].transpose();
+      if (opt.newton_steps <= 0) return true;
+      const NewtonResult nr = newton_polish(data, X, opt.newton_steps);
+      level.newton_steps += nr.steps;
+      return nr.converged;
+    };
+    // Where the Newton steps do not converge from the first, loose solve (a Hessian not positive
+    // definite there, as at a saddle), Levenberg-Marquardt goes on from their result to the
+    // fallback tolerance.
+    if (!solve(opt.function_tolerance) && opt.fallback_function_tolerance < opt.function_tolerance) {
+      load();
+      solve(opt.fallback_function_tolerance);
+    }
     level.cost = data.cost(X);
 
     const auto t_cert = Clock::now();
