@@ -235,6 +235,25 @@ TEST(Certify, TwoDimensionalGridIsCertified) {
   EXPECT_NEAR(pgo::chordal_cost(g), s.rounded_cost, 1e-9 * s.rounded_cost);
 }
 
+// The loose Levenberg-Marquardt solve with Newton steps after it, and Levenberg-Marquardt alone
+// (without Newton steps it goes on to the fallback tolerance, 1e-5, and then to 1e-9): the same
+// certified optimum.
+TEST(Certify, NewtonStepsAndLevenbergMarquardtAloneReachTheSameOptimum) {
+  auto syn = pgo::make_sphere_graph(small_sphere());
+  auto a = syn.graph, b = syn.graph;
+  const pgo::CertifySummary with = pgo::certify_pose_graph(a);
+  pgo::CertifyOptions opt;
+  opt.newton_steps = 0;
+  opt.fallback_function_tolerance = 1e-9;
+  const pgo::CertifySummary alone = pgo::certify_pose_graph(b, opt);
+  ASSERT_TRUE(with.certified && alone.certified);
+  EXPECT_GT(with.levels[0].newton_steps, 0);
+  EXPECT_EQ(alone.levels[0].newton_steps, 0);
+  EXPECT_GT(alone.levels[0].iterations, with.levels[0].iterations);
+  EXPECT_NEAR(alone.relaxation_cost, with.relaxation_cost, 1e-8 * with.relaxation_cost);
+  EXPECT_NEAR(alone.rounded_cost, with.rounded_cost, 1e-8 * with.rounded_cost);
+}
+
 TEST(Certify, ExactMeasurementsGiveZeroCost) {
   auto g = make_grid_2d(0.0);
   const auto s = pgo::certify_pose_graph(g);

@@ -664,14 +664,14 @@ CertifySummary certify_pose_graph(io::PoseGraph<D>& g, const CertifyOptions& opt
                                  ")");
       X.resize(D * n, r);
       for (int v = 0; v < n; ++v) X.middleRows(D * v, D) = Y[v].transpose();
-      if (opt.newton_steps <= 0) return true;
+      if (opt.newton_steps <= 0) return false;  // Levenberg-Marquardt alone: on to the fallback
       const NewtonResult nr = newton_polish(data, X, opt.newton_steps);
       level.newton_steps += nr.steps;
       return nr.converged;
     };
     // Where the Newton steps do not converge from the first, loose solve (a Hessian not positive
-    // definite there, as at a saddle), Levenberg-Marquardt goes on from their result to the
-    // fallback tolerance.
+    // definite there, as at a saddle), or without Newton steps, Levenberg-Marquardt goes on from
+    // there to the fallback tolerance.
     if (!solve(opt.function_tolerance) && opt.fallback_function_tolerance < opt.function_tolerance) {
       load();
       solve(opt.fallback_function_tolerance);
