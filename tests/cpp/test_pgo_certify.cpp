@@ -254,6 +254,33 @@ TEST(Certify, NewtonStepsAndLevenbergMarquardtAloneReachTheSameOptimum) {
   EXPECT_NEAR(alone.rounded_cost, with.rounded_cost, 1e-8 * with.rounded_cost);
 }
 
+// The sparse Cholesky factorisation the certificate's test relies on: a matrix that is not
+// positive definite fails, one that is succeeds, in CHOLMOD's simplicial and supernodal
+// factorisations (CHOLMOD's simplicial LDLᵀ, its default, accepts some indefinite matrices).
+TEST(CertifyCholesky, ReportsIndefiniteMatricesInBothFactorisations) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  // Symmetric band matrices: bandwidth 1 (few flops per nonzero of L: simplicial) and 150
+  // (dense blocks: supernodal).
+  for (const int band : {1, 150}) {
+    const int n = 300;
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = std::max(0, i - band); j <= i; ++j) A(i, j) = A(j, i) = normal(rng);
+    const double lambda_min = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues()(0);
+    const double spread = A.norm();
+    for (const double offset : {-1e-6, 1e-6}) {  // shifted to λ_min ∓ 1e-6·‖A‖
+      const Eigen::MatrixXd S = A - (lambda_min + offset * spread) * Eigen::MatrixXd::Identity(n, n);
+      const Eigen::SparseMatrix<double> sparse = S.sparseView();
+      const pgo::cholesky_detail::SparseLLT llt(sparse);
+      EXPECT_EQ(llt.info() == Eigen::Success, offset < 0) << "band " << band << ", offset " << offset;
+#ifdef KINEMA_HAVE_CHOLMOD
+      EXPECT_EQ(llt.supernodal(), band > 1) << "band " << band;
+#endif
+    }
+  }
+}
+
 TEST(Certify, ExactMeasurementsGiveZeroCost) {
   auto g = make_grid_2d(0.0);
   const auto s = pgo::certify_pose_graph(g);

@@ -29,13 +29,10 @@
 #include <string>
 #include <vector>
 
-#ifdef KINEMA_HAVE_CHOLMOD
-#include <Eigen/CholmodSupport>
-#endif
-
 #include "kinema/io/g2o.hpp"
 #include "kinema/pgo/chordal.hpp"
 #include "kinema/pgo/detail/certify_residuals.hpp"
+#include "kinema/pgo/detail/sparse_cholesky.hpp"
 #include "kinema/pgo/detail/stiefel.hpp"
 #include "kinema/pgo/graph_types.hpp"
 #include "kinema/pgo/spanning_tree.hpp"
@@ -94,19 +91,7 @@ struct CertifySummary {
 
 namespace certify_detail {
 
-// The sparse Cholesky factorisation of the certificate and of the Newton steps: CHOLMOD's
-// supernodal one where the program links CHOLMOD (KINEMA_HAVE_CHOLMOD), else Eigen's simplicial.
-// Both report a matrix that is not positive definite by info() != Success.
-#ifdef KINEMA_HAVE_CHOLMOD
-class SparseLLT : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> {
- public:
-  SparseLLT() {
-    cholmod().print = 0;  // "not positive definite" is an answer here, not a warning
-  }
-};
-#else
-using SparseLLT = Eigen::SimplicialLLT<Eigen::SparseMatrix<double>>;
-#endif
+using cholesky_detail::SparseLLT;  // CHOLMOD's LLᵀ where linked (detail/sparse_cholesky.hpp)
 
 template <int D>
 struct Measurement {
@@ -245,7 +230,7 @@ class DataMatrix {
   int n_, anchor_;
   std::vector<int> tpos_;
   Sparse M_, L_, V_, C_;
-  Eigen::SimplicialLDLT<Sparse> L_solver_;
+  SparseLLT L_solver_;
 };
 
 // (Q − Λ − σI)⁻¹ for Spectra's shift-and-invert Lanczos, through the sparse block matrix: the

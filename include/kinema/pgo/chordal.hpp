@@ -7,7 +7,7 @@
 //        min Σ w_ij ‖R_j − R_i Z_ij‖²_F ,  the anchors' rotations held at their given values.
 //    Row k of the equation reads x_jᵀ = Z_ijᵀ x_iᵀ with x the k-th row of R: the d rows decouple
 //    into one sparse system with d right-hand sides, of size d·(n − anchors). Its normal
-//    equations H U = B are solved by sparse Cholesky (Eigen's SimplicialLDLT), and each estimate
+//    equations H U = B are solved by sparse Cholesky (detail/sparse_cholesky.hpp), and each estimate
 //    is projected to the nearest rotation (SVD with det fixed to +1).
 // 2. Translations. With the rotations fixed, t_j − t_i = R_i t_ij is linear; with isotropic edge
 //    weights its normal matrix is the weighted graph Laplacian (⊗ I_d), solved the same way.
@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "kinema/io/g2o.hpp"
+#include "kinema/pgo/detail/sparse_cholesky.hpp"
 #include "kinema/pgo/graph_types.hpp"
 
 namespace kinema::pgo {
@@ -126,7 +127,7 @@ void chordal_initialization(io::PoseGraph<D>& g) {
     }
     Eigen::SparseMatrix<double> H(D * m, D * m);
     H.setFromTriplets(trip.begin(), trip.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
+    const cholesky_detail::SparseLLT solver(H);
     if (solver.info() != Eigen::Success)
       throw std::runtime_error("chordal initialisation: the rotation system could not be factorised");
     const Eigen::MatrixXd U = solver.solve(B);
@@ -167,7 +168,7 @@ void chordal_initialization(io::PoseGraph<D>& g) {
     }
     Eigen::SparseMatrix<double> L(m, m);
     L.setFromTriplets(trip.begin(), trip.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);
+    const cholesky_detail::SparseLLT solver(L);
     if (solver.info() != Eigen::Success)
       throw std::runtime_error("chordal initialisation: the translation system could not be factorised");
     const Eigen::MatrixXd T = solver.solve(C);
