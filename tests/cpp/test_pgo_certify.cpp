@@ -254,6 +254,29 @@ TEST(Certify, NewtonStepsAndLevenbergMarquardtAloneReachTheSameOptimum) {
   EXPECT_NEAR(alone.rounded_cost, with.rounded_cost, 1e-8 * with.rounded_cost);
 }
 
+// One Levenberg-Marquardt iteration before the Newton steps (the default) and Levenberg-Marquardt
+// to its relative-decrease tolerance first: the same certified optimum, in 3-D and 2-D.
+TEST(Certify, OneIterationOrManyBeforeNewtonReachTheSameOptimum) {
+  const auto check = [](auto g) {
+    auto a = g, b = g;
+    const pgo::CertifySummary one = pgo::certify_pose_graph(a);
+    pgo::CertifyOptions opt;
+    opt.iterations_before_newton = opt.max_iterations;
+    const pgo::CertifySummary many = pgo::certify_pose_graph(b, opt);
+    ASSERT_TRUE(one.certified && many.certified);
+    ASSERT_EQ(one.levels.size(), 1u);
+    EXPECT_EQ(one.levels[0].iterations, 1);  // the Newton steps converged from there
+    EXPECT_GT(one.levels[0].newton_steps, 0);
+    EXPECT_GE(many.levels[0].iterations, one.levels[0].iterations);
+    EXPECT_NEAR(one.relaxation_cost, many.relaxation_cost, 1e-9 * many.relaxation_cost);
+    EXPECT_NEAR(one.rounded_cost, many.rounded_cost, 1e-9 * many.rounded_cost);
+    for (size_t v = 0; v < a.vertices.size(); ++v)
+      EXPECT_LT((a.vertices[v].pose.t - b.vertices[v].pose.t).norm(), 1e-6) << "vertex " << v;
+  };
+  check(pgo::make_sphere_graph(small_sphere()).graph);
+  check(make_grid_2d(0.05));
+}
+
 // The sparse Cholesky factorisation the certificate's test relies on: a matrix that is not
 // positive definite fails, one that is succeeds, in CHOLMOD's simplicial and supernodal
 // factorisations (CHOLMOD's simplicial LDLᵀ, its default, accepts some indefinite matrices).
@@ -442,5 +465,11 @@ TEST(CertifyBadInput, DisconnectedZeroInformationNaN) {
     pgo::CertifyOptions opt;
     opt.eigenvalue_tolerance = -1;
     test::expect_invalid_argument([&] { pgo::certify_pose_graph(g, opt); }, "tolerance");
+  }
+  {
+    auto g = base;
+    pgo::CertifyOptions opt;
+    opt.iterations_before_newton = 0;
+    test::expect_invalid_argument([&] { pgo::certify_pose_graph(g, opt); }, "Levenberg-Marquardt iteration");
   }
 }

@@ -46,9 +46,11 @@ struct CertifyOptions {
   double eigenvalue_tolerance = 1e-4;
   int max_rank = 10;         // the staircase stops (not certified) above this rank (r ≤ max_rank)
   int max_iterations = 500;  // Levenberg-Marquardt iterations at most per staircase level
-  // Levenberg-Marquardt stops at a relative decrease below function_tolerance; the Newton steps
-  // (newton_polish) then converge quadratically where it would converge linearly. Where they do
-  // not converge from there, Levenberg-Marquardt goes on to fallback_function_tolerance.
+  // Levenberg-Marquardt stops after iterations_before_newton iterations, or earlier at a relative
+  // decrease below function_tolerance; the Newton steps (newton_polish) then converge
+  // quadratically where it would converge linearly. Where they do not converge from there,
+  // Levenberg-Marquardt goes on (up to max_iterations) to fallback_function_tolerance.
+  int iterations_before_newton = 1;
   double function_tolerance = 1e-3;
   double fallback_function_tolerance = 1e-5;
   double gradient_tolerance = 1e-12;
@@ -561,6 +563,9 @@ CertifySummary certify_pose_graph(io::PoseGraph<D>& g, const CertifyOptions& opt
   if (!(opt.eigenvalue_tolerance > 0) || !std::isfinite(opt.eigenvalue_tolerance))
     throw std::invalid_argument("certify: the eigenvalue tolerance must be positive");
   if (opt.max_rank < D) throw std::invalid_argument("certify: the largest rank must be at least the dimension");
+  if (opt.iterations_before_newton < 1)
+    throw std::invalid_argument(
+        "certify: at least one Levenberg-Marquardt iteration must come before the Newton steps");
   for (const auto& v : g.vertices)
     if (!v.pose.t.allFinite())
       throw std::invalid_argument("certify: vertex " + std::to_string(v.id) + " is not finite");
@@ -630,15 +635,16 @@ CertifySummary certify_pose_graph(io::PoseGraph<D>& g, const CertifyOptions& opt
     so.minimizer_type = ::ceres::TRUST_REGION;
     so.trust_region_strategy_type = ::ceres::LEVENBERG_MARQUARDT;
     so.linear_solver_type = ::ceres::SPARSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = opt.max_iterations;
     so.gradient_tolerance = opt.gradient_tolerance;
     so.parameter_tolerance = opt.parameter_tolerance;
     so.num_threads = opt.threads;
     so.initial_trust_region_radius = opt.initial_trust_region_radius;
     so.logging_type = ::ceres::SILENT;
-    // Levenberg-Marquardt to a relative decrease of ftol, then the Newton steps; X holds the result.
-    const auto solve = [&](double ftol) {
+    // Levenberg-Marquardt to a relative decrease of ftol or max_iterations, then the Newton steps;
+    // X holds the result.
+    const auto solve = [&](double ftol, int max_iterations) {
       so.function_tolerance = ftol;
+      so.max_num_iterations = max_iterations;
       ::ceres::Solver::Summary summary;
       const auto t_solve = Clock::now();
       ::ceres::Solve(so, &problem, &summary);
@@ -657,9 +663,12 @@ CertifySummary certify_pose_graph(io::PoseGraph<D>& g, const CertifyOptions& opt
     // Where the Newton steps do not converge from the first, loose solve (a Hessian not positive
     // definite there, as at a saddle), or without Newton steps, Levenberg-Marquardt goes on from
     // there to the fallback tolerance.
-    if (!solve(opt.function_tolerance) && opt.fallback_function_tolerance < opt.function_tolerance) {
+    const int first_iterations =
+        opt.newton_steps > 0 ? std::min(opt.max_iterations, opt.iterations_before_newton) : opt.max_iterations;
+    if (!solve(opt.function_tolerance, first_iterations) &&
+        (opt.fallback_function_tolerance < opt.function_tolerance || first_iterations < opt.max_iterations)) {
       load();
-      solve(opt.fallback_function_tolerance);
+      solve(opt.fallback_function_tolerance, opt.max_iterations);
     }
     level.cost = data.cost(X);
 
