@@ -135,7 +135,9 @@ TEST(Stiefel, JacobiansMatchCentralDifferences) {
     }
 }
 
-TEST(CertifyResiduals, JacobiansMatchCentralDifferences) {
+// The edge residual's squared norm is the lifted cost κ ‖Y_j − Y_i R̃‖² + τ ‖t_j − t_i − Y_i t̃‖², and
+// its Jacobians match central differences.
+TEST(CertifyResiduals, ResidualIsTheLiftedCostAndJacobiansMatchCentralDifferences) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n(0, 1);
   for (int d : {2, 3})
@@ -143,39 +145,42 @@ TEST(CertifyResiduals, JacobiansMatchCentralDifferences) {
       const Eigen::MatrixXd R = random_stiefel(d, d, rng);
       Eigen::VectorXd tm(d);
       for (int k = 0; k < d; ++k) tm(k) = n(rng);
-      const pgo::certify_detail::LiftedRotationCost rot(R, 2.5, r);
-      const pgo::certify_detail::LiftedTranslationCost tra(tm, 7.0, r);
-      for (const ::ceres::CostFunction* cf :
-           {static_cast<const ::ceres::CostFunction*>(&rot), static_cast<const ::ceres::CostFunction*>(&tra)}) {
-        const auto& sizes = cf->parameter_block_sizes();
-        std::vector<Eigen::VectorXd> x(sizes.size());
-        std::vector<const double*> p;
-        for (size_t b = 0; b < sizes.size(); ++b) {
-          x[b].resize(sizes[b]);
-          for (int k = 0; k < sizes[b]; ++k) x[b](k) = n(rng);
-          p.push_back(x[b].data());
-        }
-        const int m = cf->num_residuals();
-        std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(sizes.size());
-        std::vector<double*> jp;
-        for (size_t b = 0; b < sizes.size(); ++b) {
-          J[b].resize(m, sizes[b]);
-          jp.push_back(J[b].data());
-        }
-        Eigen::VectorXd res(m);
-        ASSERT_TRUE(cf->Evaluate(p.data(), res.data(), jp.data()));
-        for (size_t b = 0; b < sizes.size(); ++b)
-          for (int k = 0; k < sizes[b]; ++k) {
-            const double h = 1e-6, keep = x[b](k);
-            Eigen::VectorXd rp(m), rm(m);
-            x[b](k) = keep + h;
-            cf->Evaluate(p.data(), rp.data(), nullptr);
-            x[b](k) = keep - h;
-            cf->Evaluate(p.data(), rm.data(), nullptr);
-            x[b](k) = keep;
-            EXPECT_LT(((rp - rm) / (2 * h) - J[b].col(k)).norm(), 1e-7);
-          }
+      const double kappa = 2.5, tau = 7.0;
+      const pgo::certify_detail::LiftedEdgeCost cf(R, tm, kappa, tau, r);
+      const auto& sizes = cf.parameter_block_sizes();
+      ASSERT_EQ(sizes.size(), 2u);
+      std::vector<Eigen::VectorXd> x(sizes.size());
+      std::vector<const double*> p;
+      for (size_t b = 0; b < sizes.size(); ++b) {
+        ASSERT_EQ(sizes[b], r * d + r);
+        x[b].resize(sizes[b]);
+        for (int k = 0; k < sizes[b]; ++k) x[b](k) = n(rng);
+        p.push_back(x[b].data());
       }
+      const int m = cf.num_residuals();
+      std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(sizes.size());
+      std::vector<double*> jp;
+      for (size_t b = 0; b < sizes.size(); ++b) {
+        J[b].resize(m, sizes[b]);
+        jp.push_back(J[b].data());
+      }
+      Eigen::VectorXd res(m);
+      ASSERT_TRUE(cf.Evaluate(p.data(), res.data(), jp.data()));
+      const Eigen::Map<const Eigen::MatrixXd> Yi(x[0].data(), r, d), Yj(x[1].data(), r, d);
+      const Eigen::VectorXd ti = x[0].tail(r), tj = x[1].tail(r);
+      const double lifted = kappa * (Yj - Yi * R).squaredNorm() + tau * (tj - ti - Yi * tm).squaredNorm();
+      EXPECT_NEAR(res.squaredNorm(), lifted, 1e-12 * lifted);
+      for (size_t b = 0; b < sizes.size(); ++b)
+        for (int k = 0; k < sizes[b]; ++k) {
+          const double h = 1e-6, keep = x[b](k);
+          Eigen::VectorXd rp(m), rm(m);
+          x[b](k) = keep + h;
+          cf.Evaluate(p.data(), rp.data(), nullptr);
+          x[b](k) = keep - h;
+          cf.Evaluate(p.data(), rm.data(), nullptr);
+          x[b](k) = keep;
+          EXPECT_LT(((rp - rm) / (2 * h) - J[b].col(k)).norm(), 1e-7);
+        }
     }
 }
 

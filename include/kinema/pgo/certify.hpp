@@ -597,40 +597,33 @@ CertifySummary certify_pose_graph(io::PoseGraph<D>& g, const CertifyOptions& opt
     const auto t_level = Clock::now();
     StaircaseLevel level;
     level.rank = r;
-    // Parameters: Y_v (r×d column-major) and t_v (r), the anchor's held constant (fixing one
-    // Y_v loses nothing: O(r) acts transitively on St(d, r) and leaves the cost unchanged).
-    std::vector<Eigen::MatrixXd> Y(n);
-    std::vector<Eigen::VectorXd> T(n);
+    // Parameters: one block x_v = [vec(Y_v); t_v] per vertex (Y_v r×d column-major, t_v ∈ ℝʳ) on
+    // St(d, r) × ℝʳ, the anchor's held constant (fixing one Y_v loses nothing: O(r) acts
+    // transitively on St(d, r) and leaves the cost unchanged).
+    const int rd = r * D;
+    std::vector<Eigen::VectorXd> P(n, Eigen::VectorXd(rd + r));
     // Y and the optimal T from X, written into the buffers the Ceres problem points at.
     const auto load = [&] {
       const Eigen::MatrixXd Topt = data.optimal_translations(X);  // (n − 1) × r
       for (int v = 0; v < n; ++v) {
-        Y[v].resize(r, D);
-        T[v].resize(r);
-        Y[v] = X.middleRows(D * v, D).transpose();
+        Eigen::Map<Eigen::MatrixXd>(P[v].data(), r, D) = X.middleRows(D * v, D).transpose();
         const int k = data.translation_index(v);
         if (k >= 0)
-          T[v] = Topt.row(k).transpose();
+          P[v].tail(r) = Topt.row(k).transpose();
         else
-          T[v].setZero();
+          P[v].tail(r).setZero();
       }
     };
     load();
     ::ceres::Problem::Options po;
     po.manifold_ownership = ::ceres::DO_NOT_TAKE_OWNERSHIP;
     ::ceres::Problem problem(po);
-    StiefelManifold stiefel(D, r);
-    for (int v = 0; v < n; ++v) {
-      problem.AddParameterBlock(Y[v].data(), r * D, &stiefel);
-      problem.AddParameterBlock(T[v].data(), r);
-    }
-    for (const auto& m : ms) {
-      problem.AddResidualBlock(new LiftedRotationCost(m.R, m.kappa, r), nullptr, Y[m.i].data(), Y[m.j].data());
-      problem.AddResidualBlock(new LiftedTranslationCost(m.t, m.tau, r), nullptr, T[m.i].data(), T[m.j].data(),
-                               Y[m.i].data());
-    }
-    problem.SetParameterBlockConstant(Y[anchor].data());
-    problem.SetParameterBlockConstant(T[anchor].data());
+    ::ceres::ProductManifold<StiefelManifold, ::ceres::EuclideanManifold<::ceres::DYNAMIC>> pose_manifold(
+        StiefelManifold(D, r), ::ceres::EuclideanManifold<::ceres::DYNAMIC>(r));
+    for (int v = 0; v < n; ++v) problem.AddParameterBlock(P[v].data(), rd + r, &pose_manifold);
+    for (const auto& m : ms)
+      problem.AddResidualBlock(new LiftedEdgeCost(m.R, m.t, m.kappa, m.tau, r), nullptr, P[m.i].data(), P[m.j].data());
+    problem.SetParameterBlockConstant(P[anchor].data());
     ::ceres::Solver::Options so;
     so.minimizer_type = ::ceres::TRUST_REGION;
     so.trust_region_strategy_type = ::ceres::LEVENBERG_MARQUARDT;
@@ -654,7 +647,8 @@ CertifySummary certify_pose_graph(io::PoseGraph<D>& g, const CertifyOptions& opt
         throw std::runtime_error("certify: the rank-" + std::to_string(r) + " solve diverged (" + summary.message +
                                  ")");
       X.resize(D * n, r);
-      for (int v = 0; v < n; ++v) X.middleRows(D * v, D) = Y[v].transpose();
+      for (int v = 0; v < n; ++v)
+        X.middleRows(D * v, D) = Eigen::Map<const Eigen::MatrixXd>(P[v].data(), r, D).transpose();
       if (opt.newton_steps <= 0) return false;  // Levenberg-Marquardt alone: on to the fallback
       const NewtonResult nr = newton_polish(data, X, opt.newton_steps);
       level.newton_steps += nr.steps;

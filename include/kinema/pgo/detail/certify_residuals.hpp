@@ -4,7 +4,8 @@
 //     κ ‖Y_j − Y_i R̃‖²_F  and  τ ‖t_j − t_i − Y_i t̃‖²
 // (Rosen, Carlone, Bandeira & Leonard, "SE-Sync", IJRR 2019: the objective of the maximum-
 // likelihood problem with R_i replaced by Y_i), the residuals √κ (Y_j − Y_i R̃) (r·d entries) and
-// √τ (t_j − t_i − Y_i t̃) (r entries). Ceres minimises ½ Σ ‖residual‖², half of SE-Sync's cost.
+// √τ (t_j − t_i − Y_i t̃) (r entries), stacked in one residual block per edge. Ceres minimises
+// ½ Σ ‖residual‖², half of SE-Sync's cost.
 // Analytic Jacobians: vec(Y_i R̃) = (R̃ᵀ ⊗ I_r) vec(Y_i), vec(Y_i t̃) = (t̃ᵀ ⊗ I_r) vec(Y_i).
 #pragma once
 
@@ -15,81 +16,50 @@
 
 namespace kinema::pgo::certify_detail {
 
-// √κ (Y_j − Y_i R̃); parameters (Y_i, Y_j).
-class LiftedRotationCost final : public ::ceres::CostFunction {
+// Edge i→j's residual [√κ vec(Y_j − Y_i R̃); √τ (t_j − t_i − Y_i t̃)] (r·d + r entries) over the
+// parameter blocks x_i = [vec(Y_i); t_i] and x_j = [vec(Y_j); t_j] (r·d + r doubles each): one
+// block per edge and one per vertex, so that Ceres's per-block work (the Jacobian's block
+// structure, its products JᵀJ, the manifold's steps) is over 2 blocks per edge, not 5.
+class LiftedEdgeCost final : public ::ceres::CostFunction {
  public:
-  LiftedRotationCost(const Eigen::MatrixXd& R, double kappa, int r) : R_(R), w_(std::sqrt(kappa)), r_(r) {
-    const int d = static_cast<int>(R.rows());
-    set_num_residuals(r * d);
-    mutable_parameter_block_sizes()->push_back(r * d);
-    mutable_parameter_block_sizes()->push_back(r * d);
+  LiftedEdgeCost(const Eigen::MatrixXd& R, const Eigen::VectorXd& t, double kappa, double tau, int r)
+      : R_(R), t_(t), wr_(std::sqrt(kappa)), wt_(std::sqrt(tau)), r_(r) {
+    const int d = static_cast<int>(R.rows()), size = r * d + r;
+    set_num_residuals(size);
+    mutable_parameter_block_sizes()->push_back(size);
+    mutable_parameter_block_sizes()->push_back(size);
   }
   bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
-    const int d = static_cast<int>(R_.rows()), n = r_ * d;
+    const int d = static_cast<int>(R_.rows()), rd = r_ * d, size = rd + r_;
     const Eigen::Map<const Eigen::MatrixXd> Yi(p[0], r_, d), Yj(p[1], r_, d);
-    Eigen::Map<Eigen::MatrixXd>(residuals, r_, d) = w_ * (Yj - Yi * R_);
+    const Eigen::Map<const Eigen::VectorXd> ti(p[0] + rd, r_), tj(p[1] + rd, r_);
+    Eigen::Map<Eigen::MatrixXd>(residuals, r_, d) = wr_ * (Yj - Yi * R_);
+    Eigen::Map<Eigen::VectorXd>(residuals + rd, r_) = wt_ * (tj - ti - Yi * t_);
     if (jacobians == nullptr) return true;
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     if (jacobians[0] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[0], n, n);
+      Eigen::Map<RowMajor> J(jacobians[0], size, size);
       J.setZero();
-      for (int k = 0; k < d; ++k)       // residual column k
-        for (int l = 0; l < d; ++l)     // parameter column l
-          for (int a = 0; a < r_; ++a)  // row a
-            J(k * r_ + a, l * r_ + a) = -w_ * R_(l, k);
+      for (int l = 0; l < d; ++l)                                                   // column l of Y_i
+        for (int a = 0; a < r_; ++a) {                                              // row a
+          for (int k = 0; k < d; ++k) J(k * r_ + a, l * r_ + a) = -wr_ * R_(l, k);  // residual column k
+          J(rd + a, l * r_ + a) = -wt_ * t_(l);
+        }
+      for (int a = 0; a < r_; ++a) J(rd + a, rd + a) = -wt_;
     }
     if (jacobians[1] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[1], n, n);
+      Eigen::Map<RowMajor> J(jacobians[1], size, size);
       J.setZero();
-      J.diagonal().setConstant(w_);
+      for (int c = 0; c < rd; ++c) J(c, c) = wr_;
+      for (int a = 0; a < r_; ++a) J(rd + a, rd + a) = wt_;
     }
     return true;
   }
 
  private:
   Eigen::MatrixXd R_;
-  double w_;
-  int r_;
-};
-
-// √τ (t_j − t_i − Y_i t̃); parameters (t_i, t_j, Y_i).
-class LiftedTranslationCost final : public ::ceres::CostFunction {
- public:
-  LiftedTranslationCost(const Eigen::VectorXd& t, double tau, int r) : t_(t), w_(std::sqrt(tau)), r_(r) {
-    const int d = static_cast<int>(t.size());
-    set_num_residuals(r);
-    mutable_parameter_block_sizes()->push_back(r);
-    mutable_parameter_block_sizes()->push_back(r);
-    mutable_parameter_block_sizes()->push_back(r * d);
-  }
-  bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
-    const int d = static_cast<int>(t_.size());
-    const Eigen::Map<const Eigen::VectorXd> ti(p[0], r_), tj(p[1], r_);
-    const Eigen::Map<const Eigen::MatrixXd> Yi(p[2], r_, d);
-    Eigen::Map<Eigen::VectorXd>(residuals, r_) = w_ * (tj - ti - Yi * t_);
-    if (jacobians == nullptr) return true;
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    if (jacobians[0] != nullptr) {
-      Eigen::Map<RowMajor> J(jacobians[0], r_, r_);
-      J.setZero();
-      J.diagonal().setConstant(-w_);
-    }
-    if (jacobians[1] != nullptr) {
-      Eigen::Map<RowMajor> J(jacobians[1], r_, r_);
-      J.setZero();
-      J.diagonal().setConstant(w_);
-    }
-    if (jacobians[2] != nullptr) {
-      Eigen::Map<RowMajor> J(jacobians[2], r_, r_ * d);
-      J.setZero();
-      for (int l = 0; l < d; ++l)
-        for (int a = 0; a < r_; ++a) J(a, l * r_ + a) = -w_ * t_(l);
-    }
-    return true;
-  }
-
- private:
   Eigen::VectorXd t_;
-  double w_;
+  double wr_, wt_;
   int r_;
 };
 
