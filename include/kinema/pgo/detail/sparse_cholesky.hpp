@@ -28,9 +28,9 @@ class SparseLLT : public Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>
  public:
   SparseLLT() {
     setMode(Eigen::CholmodAuto);
-    cholmod().final_asis = 0;  // keep the factor as computed below, not converted
-    cholmod().final_ll = 1;    // LLᵀ, in the simplicial case too
-    cholmod().final_super = 1;
+    cholmod().final_asis = 0;   // the factor in the form the two settings below ask for:
+    cholmod().final_ll = 1;     // LLᵀ when simplicial too, failing at a pivot that is not positive
+    cholmod().final_super = 1;  // and a supernodal factor kept supernodal
     cholmod().supernodal_switch = 80;
     cholmod().print = 0;  // "not positive definite" is an answer here, not a warning
   }
