@@ -2,6 +2,7 @@
 // manifold and the lifted residuals against central differences, the data matrix against the
 // cost, certification of synthetic 3-D and 2-D graphs, SE-Sync's reference optima on the small
 // shared graphs (shared_data.hpp: skipped when absent, unless required), and bad input.
+#include <ceres/dynamic_autodiff_cost_function.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -135,8 +136,33 @@ TEST(Stiefel, JacobiansMatchCentralDifferences) {
     }
 }
 
+// The edge residual written out entry by entry on any scalar, for ceres::Jet automatic
+// differentiation: [√κ (Y_j − Y_i R̃); √τ (t_j − t_i − Y_i t̃)], parameters [vec(Y); t].
+struct LiftedEdgeResidual {
+  Eigen::MatrixXd R;
+  Eigen::VectorXd t;
+  double kappa, tau;
+  int r;
+  template <typename T>
+  bool operator()(T const* const* p, T* res) const {
+    const int d = static_cast<int>(R.rows()), rd = r * d;
+    for (int k = 0; k < d; ++k)
+      for (int a = 0; a < r; ++a) {
+        T yr = T(0);
+        for (int l = 0; l < d; ++l) yr += p[0][l * r + a] * R(l, k);
+        res[k * r + a] = std::sqrt(kappa) * (p[1][k * r + a] - yr);
+      }
+    for (int a = 0; a < r; ++a) {
+      T yt = T(0);
+      for (int l = 0; l < d; ++l) yt += p[0][l * r + a] * t(l);
+      res[rd + a] = std::sqrt(tau) * (p[1][rd + a] - p[0][rd + a] - yt);
+    }
+    return true;
+  }
+};
+
 // The edge residual's squared norm is the lifted cost κ ‖Y_j − Y_i R̃‖² + τ ‖t_j − t_i − Y_i t̃‖², and
-// its Jacobians match central differences.
+// its Jacobians match central differences and ceres::Jet automatic differentiation.
 TEST(CertifyResiduals, ResidualIsTheLiftedCostAndJacobiansMatchCentralDifferences) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n(0, 1);
@@ -181,6 +207,22 @@ TEST(CertifyResiduals, ResidualIsTheLiftedCostAndJacobiansMatchCentralDifference
           x[b](k) = keep;
           EXPECT_LT(((rp - rm) / (2 * h) - J[b].col(k)).norm(), 1e-7);
         }
+      ::ceres::DynamicAutoDiffCostFunction<LiftedEdgeResidual, 4> autodiff(
+          new LiftedEdgeResidual{R, tm, kappa, tau, r});
+      autodiff.AddParameterBlock(r * d + r);
+      autodiff.AddParameterBlock(r * d + r);
+      autodiff.SetNumResiduals(m);
+      std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Ja(sizes.size());
+      std::vector<double*> jpa;
+      for (size_t b = 0; b < sizes.size(); ++b) {
+        Ja[b].resize(m, sizes[b]);
+        jpa.push_back(Ja[b].data());
+      }
+      Eigen::VectorXd resa(m);
+      ASSERT_TRUE(autodiff.Evaluate(p.data(), resa.data(), jpa.data()));
+      EXPECT_LT((resa - res).norm(), 1e-14 * (1 + res.norm()));
+      for (size_t b = 0; b < sizes.size(); ++b)
+        EXPECT_LT((Ja[b] - J[b]).norm(), 1e-14 * (1 + J[b].norm())) << "block " << b << ", d " << d << ", r " << r;
     }
 }
 
