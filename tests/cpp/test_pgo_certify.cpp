@@ -136,6 +136,24 @@ TEST(Stiefel, JacobiansMatchCentralDifferences) {
     }
 }
 
+namespace {
+
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// cf's residuals and its Jacobian for each parameter block (row-major, Ceres's layout) at p.
+bool evaluate(const ::ceres::CostFunction& cf, const std::vector<const double*>& p, Eigen::VectorXd& residuals,
+              std::vector<RowMajorMatrix>& jacobians) {
+  const auto& sizes = cf.parameter_block_sizes();
+  residuals.resize(cf.num_residuals());
+  jacobians.resize(sizes.size());
+  std::vector<double*> pointers;
+  for (size_t b = 0; b < sizes.size(); ++b) {
+    jacobians[b].resize(cf.num_residuals(), sizes[b]);
+    pointers.push_back(jacobians[b].data());
+  }
+  return cf.Evaluate(p.data(), residuals.data(), pointers.data());
+}
+
 // The edge residual written out entry by entry on any scalar, for ceres::Jet automatic
 // differentiation: [√κ (Y_j − Y_i R̃); √τ (t_j − t_i − Y_i t̃)], parameters [vec(Y); t].
 struct LiftedEdgeResidual {
@@ -161,6 +179,8 @@ struct LiftedEdgeResidual {
   }
 };
 
+}  // namespace
+
 // The edge residual's squared norm is the lifted cost κ ‖Y_j − Y_i R̃‖² + τ ‖t_j − t_i − Y_i t̃‖², and
 // its Jacobians match central differences and ceres::Jet automatic differentiation.
 TEST(CertifyResiduals, ResidualIsTheLiftedCostAndJacobiansMatchCentralDifferences) {
@@ -184,14 +204,9 @@ TEST(CertifyResiduals, ResidualIsTheLiftedCostAndJacobiansMatchCentralDifference
         p.push_back(x[b].data());
       }
       const int m = cf.num_residuals();
-      std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(sizes.size());
-      std::vector<double*> jp;
-      for (size_t b = 0; b < sizes.size(); ++b) {
-        J[b].resize(m, sizes[b]);
-        jp.push_back(J[b].data());
-      }
-      Eigen::VectorXd res(m);
-      ASSERT_TRUE(cf.Evaluate(p.data(), res.data(), jp.data()));
+      std::vector<RowMajorMatrix> J;
+      Eigen::VectorXd res;
+      ASSERT_TRUE(evaluate(cf, p, res, J));
       const Eigen::Map<const Eigen::MatrixXd> Yi(x[0].data(), r, d), Yj(x[1].data(), r, d);
       const Eigen::VectorXd ti = x[0].tail(r), tj = x[1].tail(r);
       const double lifted = kappa * (Yj - Yi * R).squaredNorm() + tau * (tj - ti - Yi * tm).squaredNorm();
@@ -212,14 +227,9 @@ TEST(CertifyResiduals, ResidualIsTheLiftedCostAndJacobiansMatchCentralDifference
       autodiff.AddParameterBlock(r * d + r);
       autodiff.AddParameterBlock(r * d + r);
       autodiff.SetNumResiduals(m);
-      std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Ja(sizes.size());
-      std::vector<double*> jpa;
-      for (size_t b = 0; b < sizes.size(); ++b) {
-        Ja[b].resize(m, sizes[b]);
-        jpa.push_back(Ja[b].data());
-      }
-      Eigen::VectorXd resa(m);
-      ASSERT_TRUE(autodiff.Evaluate(p.data(), resa.data(), jpa.data()));
+      std::vector<RowMajorMatrix> Ja;
+      Eigen::VectorXd resa;
+      ASSERT_TRUE(evaluate(autodiff, p, resa, Ja));
       EXPECT_LT((resa - res).norm(), 1e-14 * (1 + res.norm()));
       for (size_t b = 0; b < sizes.size(); ++b)
         EXPECT_LT((Ja[b] - J[b]).norm(), 1e-14 * (1 + J[b].norm())) << "block " << b << ", d " << d << ", r " << r;
