@@ -18,7 +18,10 @@ first pose: run_benchmark.py's setup) from the file's odometry and from kinema's
 and its result evaluated three ways: GTSAM's graph.error(), kinema's 1/2 chi2 (`kinema pgo
 --init odometry` on a file with GTSAM's poses: its initial cost) and SE-Sync's chordal objective
 f (evaluated here in NumPy, kappa and tau as docs/certified-pose-graph.md states them), beside the
-certified f* and kinema's certified-then-refined time and 1/2 chi2. With --se-sync-objective, a
+certified f* and kinema's certified-then-refined time and 1/2 chi2: from the program's JSON (a
+process per run, so its first calls), and timed as GTSAM is, in one process ("in one process":
+the Python package's `PoseGraph.optimize(init="certified")`, the same C++ code, wall time, median
+of the repeats after a first call). With --se-sync-objective, a
 third table: SE-Sync's objective as its implementation builds it (from the printed quaternions,
 docs/certified-pose-graph.md) evaluated at kinema's certified poses, beside SE-Sync's f*.
 """
@@ -202,6 +205,26 @@ def write_with_poses(src, dst, values, d):
                 out.write(line)
 
 
+def in_process_seconds(path, repeats):
+    """kinema's certified-then-refined solve timed as GTSAM's is: in one process, the graph read once,
+    wall time of `PoseGraph.optimize(init="certified")` (the certified solve and the refinement, the
+    same C++ code as `kinema pgo --certify`), median of the repeats after a first call; None
+    without the Python package."""
+    import time
+
+    try:
+        import kinema
+    except ImportError:
+        return None
+    g = kinema.PoseGraph.read_g2o(path)
+    times = []
+    for _ in range(repeats + 1):
+        t = time.perf_counter()
+        g.optimize(init="certified")
+        times.append(time.perf_counter() - t)
+    return statistics.median(times[1:])
+
+
 def gtsam_rows(a, name, path, tmp, cert_run, certify_s, refine_s, gtsam_problem, gtsam_run):
     """The GTSAM table's rows for one graph: LM from the file's odometry and from kinema's chordal start."""
     import gtsam
@@ -211,6 +234,7 @@ def gtsam_rows(a, name, path, tmp, cert_run, certify_s, refine_s, gtsam_problem,
     start = os.path.join(tmp, "chordal_start.g2o")
     write_start(a.kinema, path, "chordal", start)
     c = cert_run["certificate"]
+    warm = in_process_seconds(path, a.repeats)
     rows = []
     for label, initial_path in (("odometry", None), ("chordal", start)):
         graph, initial = gtsam_problem(path, initial_path)
@@ -223,7 +247,7 @@ def gtsam_rows(a, name, path, tmp, cert_run, certify_s, refine_s, gtsam_problem,
         js = os.path.join(tmp, "g.json")
         k = run_json([a.kinema, "pgo", out, "--init", "odometry", "--max-iterations", "1", "--quiet", "--json", js], js)
         rows.append(
-            "| %s | %s | %.3f | %d | %.10g | %.10g | %.12g | %+.1e | %.3f | %.10g |"
+            "| %s | %s | %.3f | %d | %.10g | %.10g | %.12g | %+.1e | %.3f | %s | %.10g |"
             % (
                 name,
                 label,
@@ -234,6 +258,7 @@ def gtsam_rows(a, name, path, tmp, cert_run, certify_s, refine_s, gtsam_problem,
                 f,
                 (f - c["chordal_cost"]) / c["chordal_cost"],
                 certify_s + refine_s,
+                "-" if warm is None else "%.3f" % warm,
                 cert_run["final_cost"],
             )
         )
@@ -265,8 +290,8 @@ def main():
     ]
     g_lines = [
         "| data set | GTSAM start | GTSAM LM s | iterations | GTSAM error() | kinema 1/2 chi2 | chordal f "
-        "| f vs certified f* | kinema certify + refine s | refined 1/2 chi2 |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| f vs certified f* | kinema certify + refine s | in one process s | refined 1/2 chi2 |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     s_lines = [
         "| data set | kinema f* (unit quaternions) | SE-Sync's objective at kinema's poses | SE-Sync f* | rel. diff. |",

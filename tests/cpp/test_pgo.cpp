@@ -171,6 +171,37 @@ TEST(Chordal, DisconnectedGraphIsAnError) {
   test::expect_invalid_argument([&] { pgo::chordal_initialization(g); }, "vertex 999 is not connected");
 }
 
+// chordal_rotations is the first step of chordal_initialization alone: the same rotations (to
+// rounding: the graph stores them as quaternions and angles), the graph left as it was, the anchors' rotations as
+// given, and the same error for a vertex that no chain of edges reaches.
+TEST(Chordal, RotationsAloneAreTheInitialisationsRotations) {
+  auto sphere = pgo::make_sphere_graph(small_sphere()).graph;
+  sphere.fixed = {0, 40};
+  const auto before = sphere;
+  const auto R3 = pgo::chordal_rotations(sphere);
+  for (size_t k = 0; k < sphere.vertices.size(); ++k)
+    EXPECT_EQ(sphere.vertices[k].pose.q.coeffs(), before.vertices[k].pose.q.coeffs());
+  pgo::chordal_initialization(sphere);
+  ASSERT_EQ(R3.size(), sphere.vertices.size());
+  for (size_t k = 0; k < R3.size(); ++k)
+    EXPECT_LT((R3[k] - pgo::PoseTraits<3>::rotation_matrix(sphere.vertices[k].pose)).norm(), 1e-14) << k;
+  EXPECT_EQ(R3[0], pgo::PoseTraits<3>::rotation_matrix(before.vertices[0].pose));  // the anchors
+  EXPECT_EQ(R3[40], pgo::PoseTraits<3>::rotation_matrix(before.vertices[40].pose));
+
+  auto grid = make_grid_2d(0.01, nullptr);
+  const auto R2 = pgo::chordal_rotations(grid);
+  pgo::chordal_initialization(grid);
+  ASSERT_EQ(R2.size(), grid.vertices.size());
+  for (size_t k = 0; k < R2.size(); ++k)
+    EXPECT_LT((R2[k] - pgo::PoseTraits<2>::rotation_matrix(grid.vertices[k].pose)).norm(), 1e-14) << k;
+
+  io::G2oVertex<2> lonely;
+  lonely.id = 999;
+  grid.vertices.push_back(lonely);
+  grid.reindex();
+  test::expect_invalid_argument([&] { pgo::chordal_rotations(grid); }, "vertex 999 is not connected");
+}
+
 TEST(PgoData, SmallGrid3DBothInitialisations) {
   const auto path = data_file("smallGrid3D.g2o");
   KINEMA_SKIP_WITHOUT_SHARED_DATA(path);

@@ -111,6 +111,29 @@ TEST(Stiefel, PlusStaysOnTheManifoldAndMinusInvertsIt) {
     }
 }
 
+// The polar factor through MᵀM's eigendecomposition (d = 2, 3) is the SVD's U Vᵀ: on random
+// matrices, near-orthonormal ones (the retraction's Y + ξ, tiny and ordinary ξ), and
+// ill-conditioned and rank-deficient ones (which take the SVD).
+TEST(Stiefel, PolarFactorMatchesTheSvds) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  for (int d : {2, 3})
+    for (int r = d; r <= d + 3; ++r)
+      for (int trial = 0; trial < 400; ++trial) {
+        Eigen::MatrixXd M(r, d);
+        for (int i = 0; i < r; ++i)
+          for (int j = 0; j < d; ++j) M(i, j) = n(rng);
+        if (trial % 4 == 1) M = random_stiefel(d, r, rng) + (trial % 8 == 1 ? 1e-9 : 0.3) * M;
+        if (trial % 4 == 2) M.col(0) *= 1e-2;         // κ ≈ 1e2: the SVD
+        if (trial % 4 == 3) M.col(d - 1) = M.col(0);  // rank-deficient: the SVD
+        const Eigen::MatrixXd P = StiefelManifold::polar(M), S = StiefelManifold::polar_svd(M);
+        if (trial % 4 != 3) {
+          EXPECT_LT((P - S).norm(), 1e-12) << "d " << d << " r " << r << " trial " << trial;
+        }
+        EXPECT_LT((P.transpose() * P - Eigen::MatrixXd::Identity(d, d)).norm(), 1e-14);
+      }
+}
+
 TEST(Stiefel, JacobiansMatchCentralDifferences) {
   std::mt19937_64 rng(2);
   for (int d : {2, 3})

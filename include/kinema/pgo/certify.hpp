@@ -329,7 +329,13 @@ Certificate certificate(const DataMatrix<D>& data, const Eigen::MatrixXd& X, dou
     op.set_shift(sigma);
   }
   if (!op.ok()) return out;
-  const int ncv = std::min<int>(nr, 20);
+  // The Krylov subspace's size. Where the test held, σ = −η' sits just below the cluster at
+  // λ_min ≈ 0 (the d-fold 0 at Yᵀ), whose eigenvalues of the inverse, ≥ 1/η', stand far above the
+  // others (1/(λ − σ) for the next eigenvalue λ): 2d + 2 vectors hold it, and Lanczos converges in
+  // its first pass (2d + 3 products, against 21 for 20 vectors, to the same λ_min on every shared
+  // graph; Spectra restarts where it would not). Otherwise λ_min is a negative eigenvalue that
+  // need not stand apart: 20.
+  const int ncv = std::min<int>(nr, out.holds ? 2 * D + 2 : 20);
   if (nr < 2) return out;
   Spectra::SymEigsShiftSolver<ShiftInvertOp> eigs(op, 1, std::max(ncv, 2), sigma);
   eigs.init();
@@ -389,6 +395,7 @@ NewtonResult newton_polish(const DataMatrix<D>& data, Eigen::MatrixXd& X, int ma
   for (int c = 0; c < N; ++c) trace += M.coeff(c, c);
   const double rounding = std::numeric_limits<double>::epsilon() * trace;
   NewtonResult result;
+  double previous_decrease = 0;  // the last step's predicted decrease (0 before the first)
   SparseLLT llt;
   bool analysed = false;
   std::vector<Eigen::MatrixXd> B(n);
@@ -513,10 +520,17 @@ NewtonResult newton_polish(const DataMatrix<D>& data, Eigen::MatrixXd& X, int ma
     // matched the actual one to a few per cent. In the quadratic region the next one is about its
     // square relative to F (sphere2500: 5.3e-9 F, then 4.6e-18 F; M3500: 4.6e-8 F, then 1.6e-14 F;
     // intel: 4.4e-5 F, then 2.4e-12 F), so below 1e-8 F another step would change F by rounding.
-    if (-g.dot(delta) <= 1e-8 * f + rounding) {
+    // After the second step the decreases also bound what is left: were they to go on shrinking
+    // only by the ratio ρ of the last two (Newton's shrink faster), the rest would sum to
+    // δ ρ / (1 − ρ); below 1e-8 F that step is not taken either (parking-garage: 2.0e-4 F, then
+    // 6.8e-7 F, rest ≤ 2.3e-9 F, the next step measured at 2.6e-10 F).
+    const double decrease = -g.dot(delta);
+    const double ratio = previous_decrease > 0 ? decrease / previous_decrease : 1.0;
+    if (decrease <= 1e-8 * f + rounding || (ratio < 1 && decrease * ratio / (1 - ratio) <= 1e-8 * f)) {
       result.converged = true;
       break;
     }
+    previous_decrease = decrease;
   }
   return result;
 }
@@ -584,10 +598,11 @@ CertifySummary certify_pose_graph(io::PoseGraph<D>& g, const CertifyOptions& opt
   const auto t_init = Clock::now();
   const DataMatrix<D> data(n, anchor, ms);
   Eigen::MatrixXd X(D * n, D);  // Yᵀ: block v is Y_vᵀ (d × r)
-  {
-    io::PoseGraph<D> start = g;
-    if (opt.chordal_start) chordal_initialization(start);
-    for (int v = 0; v < n; ++v) X.middleRows(D * v, D) = Traits::rotation_matrix(start.vertices[v].pose).transpose();
+  if (opt.chordal_start) {
+    const auto R0 = chordal_rotations(g);
+    for (int v = 0; v < n; ++v) X.middleRows(D * v, D) = R0[v].transpose();
+  } else {
+    for (int v = 0; v < n; ++v) X.middleRows(D * v, D) = Traits::rotation_matrix(g.vertices[v].pose).transpose();
   }
   out.init_seconds = since(t_init);
 

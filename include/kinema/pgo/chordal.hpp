@@ -72,32 +72,38 @@ void check_connected(const io::PoseGraph<D>& g, const std::vector<int>& anchors)
                                   std::to_string(g.vertices[anchors.at(0)].id) +
                                   " by any chain of edges; the graph has several components");
 }
-}  // namespace chordal_detail
 
-// Replaces every non-anchor vertex pose of g by its chordal estimate.
-template <int D>
-void chordal_initialization(io::PoseGraph<D>& g) {
-  using Traits = PoseTraits<D>;
-  using MatD = Eigen::Matrix<double, D, D>;
-  using VecD = Eigen::Matrix<double, D, 1>;
-  constexpr int kRotDoF = D == 3 ? 3 : 1;
-  const int n = static_cast<int>(g.vertices.size());
-  const std::vector<int> anchors = anchor_indices(g);
-  if (anchors.empty()) return;
-  chordal_detail::check_connected(g, anchors);
-
-  // Unknown numbering: -1 for anchors.
+// The unknowns' numbering: −1 for the anchors, 0, 1, … for the other vertices in order; m their
+// count.
+inline std::vector<int> number_unknowns(int n, const std::vector<int>& anchors, int& m) {
   std::vector<int> unknown(n, 0);
   for (int a : anchors) unknown[a] = -1;
-  int m = 0;
+  m = 0;
   for (int v = 0; v < n; ++v)
     if (unknown[v] == 0) unknown[v] = m++;
-  if (m == 0) return;
+  return unknown;
+}
+}  // namespace chordal_detail
 
+// Step 1 alone: the chordal estimate of every vertex's rotation (the anchors' as given), in the
+// order of g.vertices. The certified solve (pgo/certify.hpp) starts from these and needs no
+// translations.
+template <int D>
+std::vector<Eigen::Matrix<double, D, D>> chordal_rotations(const io::PoseGraph<D>& g) {
+  using Traits = PoseTraits<D>;
+  using MatD = Eigen::Matrix<double, D, D>;
+  constexpr int kRotDoF = D == 3 ? 3 : 1;
+  const int n = static_cast<int>(g.vertices.size());
   std::vector<MatD> R(n);
   for (int v = 0; v < n; ++v) R[v] = Traits::rotation_matrix(g.vertices[v].pose);
+  const std::vector<int> anchors = anchor_indices(g);
+  if (anchors.empty()) return R;
+  chordal_detail::check_connected(g, anchors);
+  int m = 0;
+  const std::vector<int> unknown = chordal_detail::number_unknowns(n, anchors, m);
+  if (m == 0) return R;
 
-  // ---- rotations: H U = B, U is (D·m)×D, column k = the k-th rows of all unknown R_i ----
+  // H U = B, U is (D·m)×D, column k = the k-th rows of all unknown R_i
   {
     std::vector<Eigen::Triplet<double>> trip;
     trip.reserve(g.edges.size() * 4 * D * D);
@@ -137,6 +143,21 @@ void chordal_initialization(io::PoseGraph<D>& g) {
         R[v] = project_to_rotation_matrix<D>(rows.transpose());
       }
   }
+  return R;
+}
+
+// Replaces every non-anchor vertex pose of g by its chordal estimate.
+template <int D>
+void chordal_initialization(io::PoseGraph<D>& g) {
+  using Traits = PoseTraits<D>;
+  using VecD = Eigen::Matrix<double, D, 1>;
+  const int n = static_cast<int>(g.vertices.size());
+  const std::vector<int> anchors = anchor_indices(g);
+  if (anchors.empty()) return;
+  int m = 0;
+  const std::vector<int> unknown = chordal_detail::number_unknowns(n, anchors, m);
+  if (m == 0) return;
+  const auto R = chordal_rotations(g);  // step 1 (and the connectivity check)
 
   // ---- translations: weighted Laplacian L T = C, one column per coordinate ----
   std::vector<VecD> t(n);

@@ -8,9 +8,9 @@
 // The tangent coordinates are the Frobenius-orthonormal basis (Y(e_a e_bᵀ − e_b e_aᵀ)/√2 for
 // a < b, then Y⊥ e_k e_lᵀ).
 // Retraction: the polar one, Plus(Y, ξ) = (Y + ξ)(I + ξᵀξ)^{-1/2} = U Vᵀ from the thin SVD of
-// Y + ξ (Absil et al. 2008, example 4.1.3). Its inverse (Minus) solves for the symmetric S with
-// Y + ξ = Z S and Yᵀξ skew: (YᵀZ) S + S (ZᵀY) = 2 I, a d×d Lyapunov equation (Kaneko, Fiori &
-// Tanaka, "Empirical arithmetic averaging over the compact Stiefel manifold", IEEE TSP 2013).
+// Y + ξ (Absil et al. 2008, example 4.1.3; computed as (Y + ξ)((Y + ξ)ᵀ(Y + ξ))^{-1/2}, below). Its inverse (Minus)
+// solves for the symmetric S with Y + ξ = Z S and Yᵀξ skew: (YᵀZ) S + S (ZᵀY) = 2 I, a d×d Lyapunov equation (Kaneko,
+// Fiori & Tanaka, "Empirical arithmetic averaging over the compact Stiefel manifold", IEEE TSP 2013).
 #pragma once
 
 #include <ceres/manifold.h>
@@ -57,7 +57,18 @@ class StiefelManifold final : public ::ceres::Manifold {
   }
 
   // The nearest matrix with orthonormal columns (U Vᵀ of the thin SVD): the polar retraction.
+  // For d = 2, 3 it is M (MᵀM)^{-1/2} (Higham, "Functions of Matrices", 2008, thm. 8.1), from the
+  // eigendecomposition of the d×d MᵀM (fixed size, no allocation; the retraction runs once per
+  // vertex per step), then one Newton–Schulz step P ← P (3I − PᵀP)/2 (Higham 2008, ch. 8), which
+  // squares the orthonormality error. Squaring M squares its condition number, so that is used
+  // only while λ_min(MᵀM) ≥ 1e-2 λ_max (κ(M) ≤ 10; the retraction's Y + ξ, with ξ tangent, has
+  // κ² = (1 + σ_max(ξ)²)/(1 + σ_min(ξ)²)); otherwise, and for other d, the SVD.
   static Eigen::MatrixXd polar(const Eigen::MatrixXd& M) {
+    if (M.cols() == 3) return polar_fixed<3>(M);
+    if (M.cols() == 2) return polar_fixed<2>(M);
+    return polar_svd(M);
+  }
+  static Eigen::MatrixXd polar_svd(const Eigen::MatrixXd& M) {
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
     return svd.matrixU() * svd.matrixV().transpose();
   }
@@ -105,6 +116,20 @@ class StiefelManifold final : public ::ceres::Manifold {
   }
 
  private:
+  template <int K>
+  static Eigen::MatrixXd polar_fixed(const Eigen::MatrixXd& M) {
+    using MatK = Eigen::Matrix<double, K, K>;
+    const MatK G = M.transpose() * M;
+    const Eigen::SelfAdjointEigenSolver<MatK> es(G);
+    const auto& w = es.eigenvalues();  // ascending
+    if (es.info() != Eigen::Success || !(w(0) >= 1e-2 * w(K - 1)) || !(w(0) > 0)) return polar_svd(M);
+    const MatK inverse_sqrt =
+        es.eigenvectors() * w.cwiseSqrt().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+    const Eigen::MatrixXd P = M * inverse_sqrt;
+    const MatK PtP = P.transpose() * P;
+    return P * (0.5 * (3.0 * MatK::Identity() - PtP));
+  }
+
   int d_, r_;
 };
 
