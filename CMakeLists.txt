@@ -69,6 +69,17 @@ function(kinema_use_certify target)
   endif()
 endfunction()
 
+# CHOLMOD's OpenMP teams made dynamic around the pose-graph solves (include/kinema/pgo/openmp_teams.hpp,
+# docs/pose-graph.md "Threads and CHOLMOD's OpenMP teams"): kinema_use_openmp(target) gives a
+# target OpenMP and KINEMA_HAVE_OPENMP where the compiler has it.
+find_package(OpenMP QUIET COMPONENTS CXX)
+function(kinema_use_openmp target)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(${target} PRIVATE OpenMP::OpenMP_CXX)
+    target_compile_definitions(${target} PRIVATE KINEMA_HAVE_OPENMP=1)
+  endif()
+endfunction()
+
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/kinema DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS kinema EXPORT kinemaTargets)

@@ -66,6 +66,7 @@ function(kinema_add_pgo_module)
   target_include_directories(_kinema_pgo SYSTEM BEFORE PRIVATE "${EIGEN3_INCLUDE_DIR}")
   target_link_libraries(_kinema_pgo PRIVATE kinema::kinema Ceres::ceres)
   target_compile_options(_kinema_pgo PRIVATE -Wall -Wextra $<$<BOOL:${KINEMA_WARNINGS_AS_ERRORS}>:-Werror>)
+  kinema_use_openmp(_kinema_pgo)  # CHOLMOD's OpenMP teams (kinema/pgo/openmp_teams.hpp)
   # PoseGraph.certify() and optimize(init="certified") (docs/certified-pose-graph.md): the
   # certificate's eigensolver is Spectra (libspectra-dev), its factorisations CHOLMOD where found.
   if(KINEMA_SPECTRA_INCLUDE_DIR)

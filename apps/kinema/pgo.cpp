@@ -23,15 +23,12 @@
 #include <stdexcept>
 #include <string>
 
-#ifdef KINEMA_HAVE_OPENMP
-#include <omp.h>
-#endif
-
 #include "common.hpp"
 #include "pgo_certify.hpp"
 #include "kinema/io/g2o.hpp"
 #include "kinema/io/g2o_sim3.hpp"
 #include "kinema/pgo/covariance.hpp"
+#include "kinema/pgo/openmp_teams.hpp"
 #include "kinema/pgo/pose_graph.hpp"
 #include "kinema/pgo/sim3_pose_graph.hpp"
 #include "kinema/pgo/synthetic.hpp"
@@ -444,16 +441,8 @@ Command add_pgo(CLI::App& app) {
   pgo->add_flag("--ceres-report", a.ceres_report, "print Ceres's full solver report");
   return {pgo, [args, pgo] {
             PgoArgs& a = *args;
-#ifdef KINEMA_HAVE_OPENMP
-            // CHOLMOD (SuiteSparse 5) opens OpenMP regions inside Ceres's linear solver with a team size
-            // fixed when it was compiled (CHOLMOD_OMP_NUM_THREADS; Debian's build runs 4 threads, whatever
-            // the machine, and omp_set_num_threads does not change it). On 2 busy cores those
-            // threads mostly spin at barriers (on sphere2500, 20% of the process's profile samples were
-            // in those three worker threads). Dynamic teams let the OpenMP runtime give such a region only the
-            // cores that are idle (libgomp: online CPUs minus the load average), and --threads caps them.
-            omp_set_dynamic(1);
-            omp_set_num_threads(a.threads);
-#endif
+            // CHOLMOD's OpenMP teams: dynamic, at most --threads (pgo/openmp_teams.hpp).
+            const kinema::pgo::ScopedOpenMPTeams teams(a.threads);
             const auto t_start = Clock::now();
             try {
               if (a.file.empty()) {

@@ -26,6 +26,7 @@
 
 #include "kinema/io/g2o.hpp"
 #include "kinema/pgo/covariance.hpp"
+#include "kinema/pgo/openmp_teams.hpp"
 #include "kinema/pgo/pose_graph.hpp"
 #ifdef KINEMA_HAVE_SPECTRA
 #include "kinema/pgo/certify.hpp"
@@ -229,6 +230,7 @@ nb::tuple optimize(io::PoseGraph<D> g, const Ints& prior_ids, const Doubles& pri
   std::vector<pgo::PoseCovariance<D>> cov;
   {
     nb::gil_scoped_release release;
+    const pgo::ScopedOpenMPTeams teams(a.threads);  // CHOLMOD's OpenMP teams (pgo/openmp_teams.hpp)
 #ifdef KINEMA_HAVE_SPECTRA
     std::optional<pgo::CertifySummary> cert;
     if (start.certified) {
@@ -312,6 +314,7 @@ nb::tuple certify(io::PoseGraph<D> g, const Ints& prior_ids, const Doubles& prio
   pgo::CertifySummary s;
   {
     nb::gil_scoped_release release;
+    const pgo::ScopedOpenMPTeams teams(threads);
     s = pgo::certify_pose_graph(g, opt);
   }
   std::vector<double> poses(n_user * P);

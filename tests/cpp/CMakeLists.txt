@@ -182,6 +182,7 @@ if(Ceres_FOUND)
   kinema_add_test(test_pgo test_pgo.cpp)
   target_link_libraries(test_pgo PRIVATE Ceres::ceres)
   target_compile_definitions(test_pgo PRIVATE KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  kinema_use_openmp(test_pgo)  # ScopedOpenMPTeams
   # Robust costs (GNC, Huber, Cauchy), files of edges only, components, iteration caps.
   kinema_add_test(test_pgo_robust test_pgo_robust.cpp)
   target_link_libraries(test_pgo_robust PRIVATE Ceres::ceres)

@@ -9,6 +9,7 @@
 
 #include "kinema/io/g2o.hpp"
 #include "kinema/pgo/chordal.hpp"
+#include "kinema/pgo/openmp_teams.hpp"
 #include "kinema/pgo/solver.hpp"
 #include "kinema/pgo/synthetic.hpp"
 #include "shared_data.hpp"
@@ -200,6 +201,30 @@ TEST(Chordal, RotationsAloneAreTheInitialisationsRotations) {
   grid.vertices.push_back(lonely);
   grid.reindex();
   test::expect_invalid_argument([&] { pgo::chordal_rotations(grid); }, "vertex 999 is not connected");
+}
+
+// ScopedOpenMPTeams sets dynamic teams of at most N threads on the calling thread for its
+// lifetime and puts back what it found (the Python package wraps every solve in one).
+TEST(Pgo, ScopedOpenMPTeamsRestoresTheThreadsSettings) {
+#ifdef KINEMA_HAVE_OPENMP
+  omp_set_dynamic(0);
+  omp_set_num_threads(3);
+  {
+    const pgo::ScopedOpenMPTeams teams(2);
+    EXPECT_EQ(omp_get_dynamic(), 1);
+    EXPECT_EQ(omp_get_max_threads(), 2);
+    {
+      const pgo::ScopedOpenMPTeams inner(1);
+      EXPECT_EQ(omp_get_max_threads(), 1);
+    }
+    EXPECT_EQ(omp_get_dynamic(), 1);
+    EXPECT_EQ(omp_get_max_threads(), 2);
+  }
+  EXPECT_EQ(omp_get_dynamic(), 0);
+  EXPECT_EQ(omp_get_max_threads(), 3);
+#else
+  GTEST_SKIP() << "built without OpenMP";
+#endif
 }
 
 TEST(PgoData, SmallGrid3DBothInitialisations) {
