@@ -170,11 +170,12 @@ TEST(Chordal, DisconnectedGraphIsAnError) {
   g.vertices.push_back(lonely);
   g.reindex();
   test::expect_invalid_argument([&] { pgo::chordal_initialization(g); }, "vertex 999 is not connected");
+  test::expect_invalid_argument([&] { pgo::chordal_rotations(g); }, "vertex 999 is not connected");
 }
 
 // chordal_rotations is the first step of chordal_initialization alone: the same rotations (to
-// rounding: the graph stores them as quaternions and angles), the graph left as it was, the anchors' rotations as
-// given, and the same error for a vertex that no chain of edges reaches.
+// rounding: the graph stores them as quaternions and angles), the graph left as it was, the
+// anchors' rotations as given (its error for a disconnected graph: above).
 TEST(Chordal, RotationsAloneAreTheInitialisationsRotations) {
   auto sphere = pgo::make_sphere_graph(small_sphere()).graph;
   sphere.fixed = {0, 40};
@@ -195,12 +196,6 @@ TEST(Chordal, RotationsAloneAreTheInitialisationsRotations) {
   ASSERT_EQ(R2.size(), grid.vertices.size());
   for (size_t k = 0; k < R2.size(); ++k)
     EXPECT_LT((R2[k] - pgo::PoseTraits<2>::rotation_matrix(grid.vertices[k].pose)).norm(), 1e-14) << k;
-
-  io::G2oVertex<2> lonely;
-  lonely.id = 999;
-  grid.vertices.push_back(lonely);
-  grid.reindex();
-  test::expect_invalid_argument([&] { pgo::chordal_rotations(grid); }, "vertex 999 is not connected");
 }
 
 // ScopedOpenMPTeams sets dynamic teams of at most N threads on the calling thread for its
