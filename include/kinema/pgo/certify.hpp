@@ -358,7 +358,8 @@ Certificate certificate(const DataMatrix<D>& data, const Eigen::MatrixXd& X, dou
 // step solves Pᵀ((M − diag(0, Λ)) ⊗ I_r) P δ = −Pᵀ vec(Z M), P the tangent bases, by sparse
 // Cholesky, retracts, and is kept when F decreases. Stops when a step does not lower F, when the
 // Hessian is not positive definite (away from a minimum), or after max_steps; and, converged, once
-// a step's predicted decrease is at rounding level (below).
+// a step's predicted decrease, or the rest that the decreases so far bound, is at rounding level
+// (below).
 //
 // The system is assembled block by block, never as the products Pᵀ K P: P is block diagonal (the
 // identity on the translations, the tangent basis B_v of St(d, r) at Y_v on rotation v), so the

@@ -8,9 +8,10 @@
 // The tangent coordinates are the Frobenius-orthonormal basis (Y(e_a e_bᵀ − e_b e_aᵀ)/√2 for
 // a < b, then Y⊥ e_k e_lᵀ).
 // Retraction: the polar one, Plus(Y, ξ) = (Y + ξ)(I + ξᵀξ)^{-1/2} = U Vᵀ from the thin SVD of
-// Y + ξ (Absil et al. 2008, example 4.1.3; computed as (Y + ξ)((Y + ξ)ᵀ(Y + ξ))^{-1/2}, below). Its inverse (Minus)
-// solves for the symmetric S with Y + ξ = Z S and Yᵀξ skew: (YᵀZ) S + S (ZᵀY) = 2 I, a d×d Lyapunov equation (Kaneko,
-// Fiori & Tanaka, "Empirical arithmetic averaging over the compact Stiefel manifold", IEEE TSP 2013).
+// Y + ξ (Absil et al. 2008, example 4.1.3; computed as M (MᵀM)^{-1/2}, M = Y + ξ: polar()).
+// Its inverse (Minus) solves for the symmetric S with Y + ξ = Z S and Yᵀξ skew:
+// (YᵀZ) S + S (ZᵀY) = 2 I, a d×d Lyapunov equation (Kaneko, Fiori & Tanaka, "Empirical
+// arithmetic averaging over the compact Stiefel manifold", IEEE TSP 2013).
 #pragma once
 
 #include <ceres/manifold.h>
