@@ -5,10 +5,12 @@
 #include <ceres/dynamic_autodiff_cost_function.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numeric>
 #include <random>
 #include <sstream>
 #include <string>
@@ -380,6 +382,65 @@ TEST(CertifyCholesky, ReportsIndefiniteMatricesInBothFactorisations) {
 #ifdef KINEMA_HAVE_CHOLMOD
       EXPECT_EQ(llt.supernodal(), band > 1) << "band " << band;
 #endif
+    }
+  }
+}
+
+// The certified solve's systems are analysed in an elimination order computed on the graph's
+// vertices (fill_reducing_order, expanded to each vertex's scalars): the factorisation in that
+// order solves as the one in CHOLMOD's own order, and fails on the same indefinite matrices; an
+// order that is not a permutation falls back to CHOLMOD's own.
+TEST(CertifyCholesky, AGivenEliminationOrderFactorisesAsTheDefaultOne) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  std::uniform_int_distribution<int> pick(0, 199);
+  const int nodes = 200, block = 3, n = nodes * block;
+  // A random graph (a ring and 300 chords) with a dense 3 × 3 block per vertex and per edge.
+  std::vector<std::pair<int, int>> edges;
+  for (int v = 0; v < nodes; ++v) edges.emplace_back(v, (v + 1) % nodes);
+  for (int k = 0; k < 300; ++k) {
+    const int a = pick(rng), b = pick(rng);
+    if (a != b) edges.emplace_back(a, b);
+  }
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  for (const auto& [a, b] : edges)
+    for (int i = 0; i < block; ++i)
+      for (int j = 0; j < block; ++j) {
+        const double w = normal(rng);
+        A(block * a + i, block * b + j) += w;
+        A(block * b + j, block * a + i) += w;
+      }
+  std::vector<Eigen::Triplet<double>> links;
+  for (int v = 0; v < nodes; ++v) links.emplace_back(v, v, 1.0);
+  for (const auto& [a, b] : edges) links.emplace_back(std::max(a, b), std::min(a, b), 1.0);
+  Eigen::SparseMatrix<double> pattern(nodes, nodes);
+  pattern.setFromTriplets(links.begin(), links.end());
+  const std::vector<int> node_order = pgo::cholesky_detail::fill_reducing_order(pattern);
+  std::vector<int> sorted = node_order, identity(nodes);
+  std::sort(sorted.begin(), sorted.end());
+  std::iota(identity.begin(), identity.end(), 0);
+  EXPECT_EQ(sorted, identity);
+  std::vector<int> order;
+  for (const int v : node_order)
+    for (int i = 0; i < block; ++i) order.push_back(block * v + i);
+  std::vector<int> not_a_permutation = order;
+  not_a_permutation[1] = not_a_permutation[0];
+  const double lambda_min = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues()(0);
+  const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&] { return normal(rng); });
+  for (const double offset : {-1e-6, 1e-6}) {  // shifted to λ_min ∓ 1e-6·‖A‖
+    const Eigen::MatrixXd S = A - (lambda_min + offset * A.norm()) * Eigen::MatrixXd::Identity(n, n);
+    const Eigen::SparseMatrix<double> sparse = S.sparseView();
+    const pgo::cholesky_detail::SparseLLT own(sparse);
+    ASSERT_EQ(own.info() == Eigen::Success, offset < 0) << "offset " << offset;
+    for (const auto* given : {&order, &not_a_permutation}) {
+      pgo::cholesky_detail::SparseLLT llt;
+      llt.analyzePattern(sparse, *given);
+      llt.factorize(sparse);
+      ASSERT_EQ(llt.info() == Eigen::Success, offset < 0) << "offset " << offset;
+      if (offset > 0) continue;
+      const Eigen::VectorXd x = llt.solve(b), y = own.solve(b);
+      EXPECT_LT((x - y).norm(), 1e-6 * y.norm());
+      EXPECT_LT((S * x - b).norm(), 1e-9 * S.norm() * x.norm());
     }
   }
 }

@@ -27,6 +27,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kinema/io/g2o.hpp"
@@ -198,11 +199,37 @@ class DataMatrix {
         for (int b = 0; b < D; ++b) trip.emplace_back(rot(v, a), rot(v, b), 0.0);
     M_.resize(nt + nr, nt + nr);
     M_.setFromTriplets(trip.begin(), trip.end());
+    // Where each rotation column's diagonal block starts in M's storage (its d rows are
+    // consecutive, so they follow one another).
+    block_start_.resize(nr);
+    for (int col = 0; col < nr; ++col) {
+      const int* rows = M_.innerIndexPtr();
+      const int* first = rows + M_.outerIndexPtr()[nt + col];
+      const int* last = rows + M_.outerIndexPtr()[nt + col + 1];
+      const int row = nt + col - col % D;
+      block_start_[col] = static_cast<int>(std::lower_bound(first, last, row) - rows);
+    }
     L_ = M_.topLeftCorner(nt, nt);
     V_ = M_.topRightCorner(nt, nr);
     C_ = M_.bottomRightCorner(nr, nr);
+    // The nodes' elimination order, for every system of the certified solve (the graph's pattern
+    // with a block per node: detail/sparse_cholesky.hpp).
+    {
+      std::vector<Eigen::Triplet<double>> edges;
+      edges.reserve(ms.size() + n);
+      for (int v = 0; v < n; ++v) edges.emplace_back(v, v, 1.0);
+      for (const auto& m : ms) edges.emplace_back(std::max(m.i, m.j), std::min(m.i, m.j), 1.0);
+      Sparse pattern(n, n);
+      pattern.setFromTriplets(edges.begin(), edges.end());
+      order_ = cholesky_detail::fill_reducing_order(pattern);
+    }
     if (nt > 0) {
-      L_solver_.compute(L_);
+      std::vector<int> order;
+      order.reserve(nt);
+      for (const int v : order_)
+        if (tpos_[v] >= 0) order.push_back(tpos_[v]);
+      L_solver_.analyzePattern(L_, order);
+      L_solver_.factorize(L_);
       if (L_solver_.info() != Eigen::Success)
         throw std::runtime_error(
             "certify: the translation Laplacian could not be factorised (is the graph connected?)");
@@ -212,7 +239,12 @@ class DataMatrix {
   int n() const { return n_; }
   int anchor() const { return anchor_; }
   int translation_index(int v) const { return tpos_[v]; }  // −1 for the anchor
+  // The vertices in a fill-reducing elimination order (AMD on the graph).
+  const std::vector<int>& node_order() const { return order_; }
   const Sparse& full() const { return M_; }
+  // The position in full()'s storage of the entry (rotation row D v, rotation column D v + b),
+  // the first of column D v + b's entries in v's d × d diagonal block.
+  int rotation_block_position(int v, int b) const { return block_start_[D * v + b]; }
 
   // The translations minimising the cost for X = Yᵀ (dn × r): T (n − 1 × r) = −L⁻¹ V X.
   Eigen::MatrixXd optimal_translations(const Eigen::MatrixXd& X) const {
@@ -231,6 +263,8 @@ class DataMatrix {
  private:
   int n_, anchor_;
   std::vector<int> tpos_;
+  std::vector<int> order_;
+  std::vector<int> block_start_;
   Sparse M_, L_, V_, C_;
   SparseLLT L_solver_;
 };
@@ -243,16 +277,19 @@ class ShiftInvertOp {
  public:
   using Scalar = double;
   using Sparse = Eigen::SparseMatrix<double>;
-  ShiftInvertOp(const Sparse& base, const Sparse& rotation_identity, int nt)
-      : base_(base), identity_(rotation_identity), nt_(nt) {
-    llt_.analyzePattern(base_);
+  // `diagonal`: the positions of the rotation block's diagonal entries in base's storage;
+  // `order`: base's elimination order.
+  ShiftInvertOp(const Sparse& base, std::vector<int> diagonal, const std::vector<int>& order, int nt)
+      : base_(base), shifted_(base), diagonal_(std::move(diagonal)), nt_(nt) {
+    llt_.analyzePattern(base_, order);
   }
   Eigen::Index rows() const { return base_.rows() - nt_; }
   Eigen::Index cols() const { return rows(); }
   void set_shift(double sigma) {
     if (ok_ && sigma == sigma_) return;  // factorised at this shift already
     sigma_ = sigma;
-    llt_.factorize(base_ - sigma * identity_);
+    for (const int p : diagonal_) shifted_.valuePtr()[p] = base_.valuePtr()[p] - sigma;
+    llt_.factorize(shifted_);
     ok_ = llt_.info() == Eigen::Success;
   }
   bool ok() const { return ok_; }
@@ -265,7 +302,8 @@ class ShiftInvertOp {
 
  private:
   const Sparse& base_;
-  const Sparse& identity_;
+  Sparse shifted_;  // base − σ I on the rotation block (the same pattern)
+  std::vector<int> diagonal_;
   int nt_;
   double sigma_ = 0;
   bool ok_ = false;
@@ -274,7 +312,7 @@ class ShiftInvertOp {
 
 struct Certificate {
   bool holds = false;
-  // The smallest shift η' tried (η·1e-8, η·1e-6, η·1e-4, η) at which Q − Λ + η'I factorised:
+  // The smallest shift η' tried (η·1e-6, η·1e-4, η) at which Q − Λ + η'I factorised:
   // a proof that λ_min(Q − Λ) > −η' (infinity when not even η did).
   double proven_shift = std::numeric_limits<double>::infinity();
   double lambda_min = std::numeric_limits<double>::quiet_NaN();
@@ -290,31 +328,37 @@ Certificate certificate(const DataMatrix<D>& data, const Eigen::MatrixXd& X, dou
   using Sparse = Eigen::SparseMatrix<double>;
   const int n = data.n(), nt = n - 1, nr = D * n;
   const Eigen::MatrixXd QX = data.times_Q(X);
-  std::vector<Eigen::Triplet<double>> trip, eye;
-  trip.reserve(nr * D);
-  eye.reserve(nr);
+  // [L V; Vᵀ C − Λ]: M with Λ's d × d blocks taken from its rotation block's diagonal blocks, in
+  // place (M holds every entry of those blocks).
+  Sparse base = data.full();
+  std::vector<int> diagonal(nr);
   for (int v = 0; v < n; ++v) {
-    const Eigen::MatrixXd B = QX.middleRows(D * v, D) * X.middleRows(D * v, D).transpose();
-    const Eigen::MatrixXd S = 0.5 * (B + B.transpose());
-    for (int a = 0; a < D; ++a) {
-      for (int b = 0; b < D; ++b) trip.emplace_back(nt + D * v + a, nt + D * v + b, -S(a, b));
-      eye.emplace_back(nt + D * v + a, nt + D * v + a, 1.0);
+    const Eigen::Matrix<double, D, D> B = QX.middleRows(D * v, D) * X.middleRows(D * v, D).transpose();
+    const Eigen::Matrix<double, D, D> S = 0.5 * (B + B.transpose());
+    for (int b = 0; b < D; ++b) {
+      const int first = data.rotation_block_position(v, b);  // entry (row of v's first, column D v + b)
+      for (int a = 0; a < D; ++a) base.valuePtr()[first + a] -= S(a, b);
+      diagonal[D * v + b] = first + b;
     }
   }
-  Sparse shift(nt + nr, nt + nr), I(nt + nr, nt + nr);
-  shift.setFromTriplets(trip.begin(), trip.end());
-  I.setFromTriplets(eye.begin(), eye.end());
-  const Sparse base = data.full() + shift;  // [L V; Vᵀ C − Λ]: same pattern as M
-  ShiftInvertOp op(base, I, nt);
+  std::vector<int> order;  // the nodes' order, each node's translation and then its rotation
+  order.reserve(nt + nr);
+  for (const int v : data.node_order()) {
+    if (data.translation_index(v) >= 0) order.push_back(data.translation_index(v));
+    for (int a = 0; a < D; ++a) order.push_back(nt + D * v + a);
+  }
+  ShiftInvertOp op(base, std::move(diagonal), order, nt);
   Certificate out;
   // A factorisation at shift η' proves λ_min > −η' (and one at a shift implies one at every
-  // larger shift). The shifts η·10⁻⁸, η·10⁻⁶, η·10⁻⁴ and η (SE-Sync's test), smallest first, up
-  // to the first that factorises: at an optimum that is usually the first (η·10⁻¹² failed on intel;
-  // on parking-garage, λ_min ≈ −1e-12, the second), so the test costs one or two factorisations.
-  // The shift kept, near λ_min, also separates λ_min from the d-fold eigenvalue 0 of S at Yᵀ,
-  // which the Lanczos iteration would otherwise confuse with an eigenvalue in (−η, 0).
+  // larger shift). The shifts η·10⁻⁶, η·10⁻⁴ and η (SE-Sync's test), smallest first, up to the
+  // first that factorises: at an optimum that is the first, so the test costs one factorisation.
+  // (η·10⁻⁸ first would tighten the dual bound below from d·n·η·10⁻⁶, at most 4e-7 of f* on the
+  // shared graphs, but at their optima λ_min is rounding of ±1e-11 and η·10⁻⁸ = 1e-12 failed on
+  // two of six, each time one factorisation more.) The shift kept, near λ_min, also separates
+  // λ_min from the d-fold eigenvalue 0 of S at Yᵀ, which the Lanczos iteration would otherwise
+  // confuse with an eigenvalue in (−η, 0).
   double sigma = -tolerance;
-  for (const double closer : {1e-8, 1e-6, 1e-4, 1.0}) {
+  for (const double closer : {1e-6, 1e-4, 1.0}) {
     op.set_shift(-tolerance * closer);
     if (op.ok()) {
       out.holds = true, out.proven_shift = tolerance * closer, sigma = -tolerance * closer;
@@ -400,7 +444,23 @@ NewtonResult newton_polish(const DataMatrix<D>& data, Eigen::MatrixXd& X, int ma
   SparseLLT llt;
   bool analysed = false;
   std::vector<Eigen::MatrixXd> B(n);
+  // H's entries are emitted in the same order at every step (the loops below run over M's fixed
+  // pattern): the first step collects them as triplets and records where each one lands in H's
+  // compressed storage; the later steps add each entry into its place, with no triplets, sort or
+  // allocation (and the same sums, in the same order, as setFromTriplets forms).
+  Sparse H(cols, cols);
   std::vector<Eigen::Triplet<double>> trip;
+  std::vector<int> place;  // entry e of a step lands in H.valuePtr()[place[e]]
+  std::vector<int> diagonal(cols);
+  std::size_t entry = 0;
+  const auto emit = [&](int row, int col, double value) {
+    if (place.empty())
+      trip.emplace_back(row, col, value);
+    else
+      H.valuePtr()[place[entry++]] += value;
+  };
+  Eigen::MatrixXd AB, Huv;
+  Eigen::VectorXd e(rd);
   // Per node u, the block A_uv of the rotation v being visited (d × d for a rotation, 1 × d for a
   // translation), and the nodes met; mark[u] == v while u's block is in use.
   std::vector<Eigen::Matrix<double, D, D>> block(N);
@@ -424,18 +484,19 @@ NewtonResult newton_polish(const DataMatrix<D>& data, Eigen::MatrixXd& X, int ma
     for (int c = 0; c < nt; ++c) g.segment(c * r, r) = W.row(c).transpose();
     for (int v = 0; v < n; ++v) {
       if (rcol[v] < 0) continue;
-      Eigen::VectorXd e(rd);  // vec of (rows of W for v)ᵀ, r × d
+      // e: vec of (rows of W for v)ᵀ, r × d
       for (int d = 0; d < D; ++d) e.segment(d * r, r) = W.row(nt + D * v + d).transpose();
       g.segment(rcol[v], k) = B[v].transpose() * e;
     }
     // The lower triangle of the Hessian. Translation columns first (rows c ≥ column c').
-    trip.clear();
+    if (!place.empty()) std::fill(H.valuePtr(), H.valuePtr() + H.nonZeros(), 0.0);
+    entry = 0;
     for (int c0 = 0; c0 < nt; ++c0)
       for (Sparse::InnerIterator it(M, c0); it; ++it) {
         const int c = static_cast<int>(it.row());
         if (c < c0) continue;
         if (c < nt) {
-          for (int a = 0; a < r; ++a) trip.emplace_back(c * r + a, c0 * r + a, it.value());
+          for (int a = 0; a < r; ++a) emit(c * r + a, c0 * r + a, it.value());
         }
       }
     // Rotation columns, a rotation v at a time: its d columns of A = M − diag(0, Λ), gathered per
@@ -467,7 +528,7 @@ NewtonResult newton_polish(const DataMatrix<D>& data, Eigen::MatrixXd& X, int ma
             for (int a = 0; a < r; ++a) {
               double h = 0;
               for (int d2 = 0; d2 < D; ++d2) h += Acv(d2) * B[v](d2 * r + a, j);
-              trip.emplace_back(rcol[v] + j, node * r + a, h);
+              emit(rcol[v] + j, node * r + a, h);
             }
           continue;
         }
@@ -476,7 +537,7 @@ NewtonResult newton_polish(const DataMatrix<D>& data, Eigen::MatrixXd& X, int ma
         Eigen::Matrix<double, D, D> Auv = block[node];
         if (u == v) Auv -= Lam[v];
         // B_uᵀ (A_uv ⊗ I_r) B_v: (A_uv ⊗ I_r) B_v first (rd × k).
-        Eigen::MatrixXd AB(rd, k);
+        AB.resize(rd, k);
         for (int j = 0; j < k; ++j)
           for (int du = 0; du < D; ++du)
             for (int a = 0; a < r; ++a) {
@@ -484,19 +545,44 @@ NewtonResult newton_polish(const DataMatrix<D>& data, Eigen::MatrixXd& X, int ma
               for (int dv = 0; dv < D; ++dv) h += Auv(du, dv) * B[v](dv * r + a, j);
               AB(du * r + a, j) = h;
             }
-        const Eigen::MatrixXd Huv = B[u].transpose() * AB;  // k × k
+        Huv.noalias() = B[u].transpose() * AB;  // k × k
         for (int j = 0; j < k; ++j)
-          for (int i = u == v ? j : 0; i < k; ++i) trip.emplace_back(rcol[u] + i, rcol[v] + j, Huv(i, j));
+          for (int i = u == v ? j : 0; i < k; ++i) emit(rcol[u] + i, rcol[v] + j, Huv(i, j));
       }
     }
-    Sparse H(cols, cols);
-    H.setFromTriplets(trip.begin(), trip.end());
+    if (place.empty()) {
+      H.setFromTriplets(trip.begin(), trip.end());
+      place.resize(trip.size());
+      const auto where = [&](int row, int col) {  // the position of entry (row, col) in H's storage
+        const int* rows = H.innerIndexPtr();
+        const int* first = rows + H.outerIndexPtr()[col];
+        const int* last = rows + H.outerIndexPtr()[col + 1];
+        const int* at = std::lower_bound(first, last, row);
+        if (at == last || *at != row) throw std::logic_error("newton_polish: an entry is missing from the Hessian");
+        return static_cast<int>(at - rows);
+      };
+      for (std::size_t t = 0; t < trip.size(); ++t) place[t] = where(trip[t].row(), trip[t].col());
+      for (int c = 0; c < cols; ++c) diagonal[c] = where(c, c);
+      std::vector<Eigen::Triplet<double>>().swap(trip);
+    }
     // A damping far below the curvature: for r ≥ d + 2 fixing one Y_i leaves an O(r − d) gauge
     // without any.
     double max_diagonal = 0;
-    for (int c = 0; c < cols; ++c) max_diagonal = std::max(max_diagonal, H.coeff(c, c));
-    for (int c = 0; c < cols; ++c) H.coeffRef(c, c) += 1e-12 * max_diagonal;
-    if (!analysed) llt.analyzePattern(H), analysed = true;
+    for (int c = 0; c < cols; ++c) max_diagonal = std::max(max_diagonal, H.valuePtr()[diagonal[c]]);
+    for (int c = 0; c < cols; ++c) H.valuePtr()[diagonal[c]] += 1e-12 * max_diagonal;
+    if (!analysed) {
+      std::vector<int> order;  // the nodes' order, each node's translation and then its rotation
+      order.reserve(cols);
+      for (const int v : data.node_order()) {
+        const int c = data.translation_index(v);
+        if (c >= 0)
+          for (int a = 0; a < r; ++a) order.push_back(c * r + a);
+        if (rcol[v] >= 0)
+          for (int j = 0; j < k; ++j) order.push_back(rcol[v] + j);
+      }
+      llt.analyzePattern(H, order);
+      analysed = true;
+    }
     llt.factorize(H);
     if (llt.info() != Eigen::Success) break;
     const Eigen::VectorXd delta = -llt.solve(g);

@@ -133,7 +133,21 @@ std::vector<Eigen::Matrix<double, D, D>> chordal_rotations(const io::PoseGraph<D
     }
     Eigen::SparseMatrix<double> H(D * m, D * m);
     H.setFromTriplets(trip.begin(), trip.end());
-    const cholesky_detail::SparseLLT solver(H);
+    // H's elimination order from AMD on the unknowns' graph, D rows per unknown
+    // (detail/sparse_cholesky.hpp).
+    std::vector<Eigen::Triplet<double>> links;
+    links.reserve(trip.size());
+    for (const auto& t : trip)
+      if (t.row() / D >= t.col() / D) links.emplace_back(t.row() / D, t.col() / D, 1.0);
+    Eigen::SparseMatrix<double> pattern(m, m);
+    pattern.setFromTriplets(links.begin(), links.end());
+    std::vector<int> order;
+    order.reserve(D * m);
+    for (const int u : cholesky_detail::fill_reducing_order(pattern))
+      for (int r = 0; r < D; ++r) order.push_back(D * u + r);
+    cholesky_detail::SparseLLT solver;
+    solver.analyzePattern(H, order);
+    solver.factorize(H);
     if (solver.info() != Eigen::Success)
       throw std::runtime_error("chordal initialisation: the rotation system could not be factorised");
     const Eigen::MatrixXd U = solver.solve(B);
