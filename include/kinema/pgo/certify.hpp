@@ -94,6 +94,19 @@ struct CertifySummary {
 
 namespace certify_detail {
 
+// The position of entry (row, col) in A's compressed storage (A.valuePtr()[position]); a
+// std::logic_error where A's pattern does not hold it.
+inline int entry_position(const Eigen::SparseMatrix<double>& A, int row, int col) {
+  const int* rows = A.innerIndexPtr();
+  const int* first = rows + A.outerIndexPtr()[col];
+  const int* last = rows + A.outerIndexPtr()[col + 1];
+  const int* at = std::lower_bound(first, last, row);
+  if (at == last || *at != row)
+    throw std::logic_error("certify: entry (" + std::to_string(row) + ", " + std::to_string(col) +
+                           ") is missing from a sparse pattern");
+  return static_cast<int>(at - rows);
+}
+
 using cholesky_detail::SparseLLT;  // CHOLMOD's LLᵀ where linked (detail/sparse_cholesky.hpp)
 
 template <int D>
@@ -202,13 +215,7 @@ class DataMatrix {
     // Where each rotation column's diagonal block starts in M's storage (its d rows are
     // consecutive, so they follow one another).
     block_start_.resize(nr);
-    for (int col = 0; col < nr; ++col) {
-      const int* rows = M_.innerIndexPtr();
-      const int* first = rows + M_.outerIndexPtr()[nt + col];
-      const int* last = rows + M_.outerIndexPtr()[nt + col + 1];
-      const int row = nt + col - col % D;
-      block_start_[col] = static_cast<int>(std::lower_bound(first, last, row) - rows);
-    }
+    for (int col = 0; col < nr; ++col) block_start_[col] = entry_position(M_, nt + col - col % D, nt + col);
     L_ = M_.topLeftCorner(nt, nt);
     V_ = M_.topRightCorner(nt, nr);
     C_ = M_.bottomRightCorner(nr, nr);
@@ -553,16 +560,8 @@ NewtonResult newton_polish(const DataMatrix<D>& data, Eigen::MatrixXd& X, int ma
     if (place.empty()) {
       H.setFromTriplets(trip.begin(), trip.end());
       place.resize(trip.size());
-      const auto where = [&](int row, int col) {  // the position of entry (row, col) in H's storage
-        const int* rows = H.innerIndexPtr();
-        const int* first = rows + H.outerIndexPtr()[col];
-        const int* last = rows + H.outerIndexPtr()[col + 1];
-        const int* at = std::lower_bound(first, last, row);
-        if (at == last || *at != row) throw std::logic_error("newton_polish: an entry is missing from the Hessian");
-        return static_cast<int>(at - rows);
-      };
-      for (std::size_t t = 0; t < trip.size(); ++t) place[t] = where(trip[t].row(), trip[t].col());
-      for (int c = 0; c < cols; ++c) diagonal[c] = where(c, c);
+      for (std::size_t t = 0; t < trip.size(); ++t) place[t] = entry_position(H, trip[t].row(), trip[t].col());
+      for (int c = 0; c < cols; ++c) diagonal[c] = entry_position(H, c, c);
       std::vector<Eigen::Triplet<double>>().swap(trip);
     }
     // A damping far below the curvature: for r ≥ d + 2 fixing one Y_i leaves an O(r − d) gauge
